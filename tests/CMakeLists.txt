@@ -1,6 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# DDS isolation: every test executable runs with its own Cyclone discovery tag (participants
+# with different tags never meet), made of its name and this build directory. So suites that
+# share domain ids, and two builds testing side by side on one host, never see each other's
+# participants; each test inside one executable still uses its own domain id. Loopback only.
+string(SHA1 _swarm_build_hash "${CMAKE_BINARY_DIR}")
+string(SUBSTRING "${_swarm_build_hash}" 0 8 _swarm_build_hash)
+function(swarm_test_dds_env out name)
+  set(${out}
+      "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>${name}-${_swarm_build_hash}</Tag></Discovery></Domain></CycloneDDS>"
+      PARENT_SCOPE)
+endfunction()
+
 # swarm_add_gtest(NAME SOURCES a.cpp ... LIBS lib ... [LABELS quick|slow ...] [TIMEOUT s])
 # One GoogleTest executable; each TEST becomes its own ctest entry so `ctest -j` spreads them.
 function(swarm_add_gtest name)
@@ -19,8 +31,9 @@ function(swarm_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  swarm_test_dds_env(dds_env ${name})
   gtest_discover_tests(${name}
-    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "${dds_env}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -42,9 +55,10 @@ function(swarm_add_js_test name)
   add_test(NAME ${name}
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/js/run-test.sh ${browser_flag}
                    ${PROJECT_SOURCE_DIR}/${ARG_FILE})
+  swarm_test_dds_env(dds_env ${name})
   set_tests_properties(${name} PROPERTIES
     LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE 77
-    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SWARM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "SWARM_BIN_DIR=${CMAKE_RUNTIME_OUTPUT_DIRECTORY};SWARM_SOURCE_DIR=${PROJECT_SOURCE_DIR};${dds_env}")
 endfunction()
 
 add_subdirectory(core)
