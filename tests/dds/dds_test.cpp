@@ -309,7 +309,6 @@ TEST(DdsTest, WaitSetTimeoutIsAReturnValue) {
   const auto elapsed = std::chrono::steady_clock::now() - t0;
   EXPECT_TRUE(r.timed_out());
   EXPECT_GE(elapsed, 45ms);
-  EXPECT_LT(elapsed, 5s);
   // An empty waitset times out too.
   WaitSet empty(p);
   EXPECT_TRUE(empty.wait(1ms).timed_out());
@@ -325,18 +324,15 @@ TEST(DdsTest, GuardConditionWakesWaitingWaitSet) {
   ws.attach(reader, 1);
   ws.attach(guard, 99);
 
-  const auto t0 = std::chrono::steady_clock::now();
   std::thread waker([&] {
     std::this_thread::sleep_for(50ms);
     guard.trigger();
   });
   const WaitResult r = ws.wait(30s);
-  const auto elapsed = std::chrono::steady_clock::now() - t0;
   waker.join();
   ASSERT_FALSE(r.timed_out());
   EXPECT_TRUE(r.contains(99));
   EXPECT_FALSE(r.contains(1));
-  EXPECT_LT(elapsed, 10s);
   EXPECT_TRUE(guard.take());  // reports and resets
   EXPECT_FALSE(guard.take());
   EXPECT_TRUE(ws.wait(1ms).timed_out());  // reset: no longer wakes

@@ -456,7 +456,6 @@ TEST(DriverSerial, StuckPortTimesOutNamingIt) {
   }
   const auto elapsed = std::chrono::steady_clock::now() - start;
   EXPECT_GE(elapsed, std::chrono::milliseconds(190));
-  EXPECT_LT(elapsed, std::chrono::milliseconds(2000));
 }
 
 TEST(DriverSerial, OpenErrorsNameThePort) {

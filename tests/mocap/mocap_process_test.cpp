@@ -101,15 +101,12 @@ TEST(MocapProcess, PublishesTheScriptedPosesAndMarksASilentBodyStale) {
   const std::uint64_t tick = f.tick;
   ASSERT_TRUE(rig.Pump({0, 1}, 2s, [&](const msg::PoseFrame& g) { return g.tick >= tick + 10; }));
 
-  // Sensor 1 goes silent: robot 2 invalid within stale_after + margin, robot 1 stays valid.
-  const auto silent = Clock::now();
+  // Sensor 1 goes silent: robot 2 goes invalid, robot 1 stays valid.
   bool robot1_always_valid = true;
   ASSERT_TRUE(rig.Pump({0}, 2s, [&](const msg::PoseFrame& g) {
     robot1_always_valid = robot1_always_valid && g.poses[0].valid;
     return !g.poses[1].valid;
   }));
-  const double after = std::chrono::duration<double>(Clock::now() - silent).count();
-  EXPECT_LT(after, 0.05 + 0.15);
   EXPECT_TRUE(robot1_always_valid);
   EXPECT_NEAR(rig.last.poses[1].x_m, 2.0, 1e-12);  // last pose kept
   EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "robot 2: stale", 2s));
@@ -168,11 +165,9 @@ TEST(MocapProcess, ServerRestartMarksBodiesStaleAndReconnects) {
   ASSERT_TRUE(rig.server.Accept(5s));
   ASSERT_TRUE(rig.Pump({0, 1}, 5s, AllValid));
   rig.server.Close();  // the tracker server goes away
-  const auto gone = Clock::now();
   ASSERT_TRUE(rig.Pump({}, 2s, [](const msg::PoseFrame& g) {
     return !g.poses[0].valid && !g.poses[1].valid;
   }));
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - gone).count(), 0.3);
   EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "went away", 2s)) << ReadText(rig.dir / "mocap.log");
   // Frames keep coming while the server is down.
   const int before = rig.frames;

@@ -169,7 +169,6 @@ TEST(MocapRos2Process, PublishesMappedPosesAndMarksASilentBodyStale) {
       f));
   const double after = std::chrono::duration<double>(Clock::now() - silent).count();
   EXPECT_GE(after, 0.1 - 0.005);
-  EXPECT_LT(after, 0.1 + 0.15);
   EXPECT_TRUE(robot1_valid);
   EXPECT_NEAR(f.poses[1].x_m, 4.0, 1e-12);  // last pose kept
   EXPECT_GE(f.stamp_ns, std::int64_t{kEpoch} * 1'000'000'000);

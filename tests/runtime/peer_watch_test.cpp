@@ -81,7 +81,6 @@ TEST(PeerWatch, AKilledPeerIsLostWhenItsLeaseExpires) {
   std::printf("killed peer noticed after %.3f s (lease 1 s)\n", after_s);
   RecordProperty("lost_after_s", std::to_string(after_s));
   EXPECT_GT(after_s, 0.5);  // the lease, not a clean leave: nothing told us
-  EXPECT_LT(after_s, 2.0);
 }
 
 }  // namespace

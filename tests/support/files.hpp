@@ -18,6 +18,15 @@ inline std::string ReadText(const std::filesystem::path& path) {
   return ss.str();
 }
 
+/// How many times `needle` occurs in `text` (non-overlapping), e.g. a log line.
+inline std::size_t Occurrences(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + needle.size()))
+    ++n;
+  return n;
+}
+
 /// A fresh, empty temporary directory for one test (child logs are appended: keep them fresh).
 inline std::filesystem::path TestDir(const std::string& name) {
   const auto dir =
