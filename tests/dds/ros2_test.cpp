@@ -50,6 +50,48 @@ TEST(Ros2TopicName, RejectsWhatRosRejectsNamingIt) {
   }
 }
 
+TEST(Ros2TopicName, FollowsRmwsRulesLengthIncluded) {
+  // rmw_validate_full_topic_name / rmw_validate_namespace: what each rule says, and the
+  // 247-character limit on the fully qualified name (245 on a namespace).
+  const auto absolute = [](std::size_t n, char c) {  // "/" then n times c
+    std::string s(n + 1, c);
+    s[0] = '/';
+    return s;
+  };
+  EXPECT_EQ(ros2::NamespaceProblem(""), "");
+  EXPECT_EQ(ros2::NamespaceProblem("/"), "");
+  EXPECT_EQ(ros2::NamespaceProblem("_hidden/x1"), "");
+  EXPECT_EQ(ros2::NamespaceProblem("/a//b"), "has an empty token ('//')");
+  EXPECT_EQ(ros2::NamespaceProblem("/a/9b"), "has a token starting with a digit ('9b')");
+  EXPECT_EQ(ros2::NamespaceProblem("/a/"), "ends with '/'");
+  EXPECT_EQ(ros2::NamespaceProblem("/a\nb"),
+            "contains byte 0x0A (allowed: A-Z, a-z, 0-9, '_', '/')");
+  EXPECT_EQ(ros2::NamespaceProblem(absolute(244, 'n')), "");
+  EXPECT_EQ(ros2::NamespaceProblem(absolute(245, 'n')), "is 246 characters long; ROS 2 allows 245");
+  EXPECT_EQ(ros2::TopicNameProblem("/r", ""), "is empty");
+  EXPECT_EQ(ros2::TopicNameProblem("/r", "{node}/cmd"),
+            "uses the substitution '{', which only a ROS node expands: give the expanded name");
+  EXPECT_EQ(ros2::TopicNameProblem("/r", "~/cmd"),
+            "uses the substitution '~', which only a ROS node expands: give the expanded name");
+  EXPECT_EQ(ros2::TopicNameProblem("", absolute(246, 't')), "");
+  EXPECT_EQ(ros2::TopicNameProblem("", absolute(247, 't')),
+            "is 248 characters long; ROS 2 allows 247");
+  EXPECT_EQ(ros2::TopicNameProblem(absolute(200, 'n'), std::string(45, 't')), "");
+  EXPECT_EQ(ros2::TopicNameProblem(absolute(200, 'n'), std::string(46, 't')),
+            "is 248 characters long with its namespace; ROS 2 allows 247");
+  // An absolute name ignores the namespace, its length too.
+  EXPECT_EQ(ros2::TopicNameProblem(absolute(240, 'n'), "/t"), "");
+  // The DDS name is at most 249 characters: below the 256 of RTPS.
+  EXPECT_EQ(ros2::TopicName("", absolute(246, 't')).size(), 249u);
+  try {
+    ros2::TopicName("/r", std::string(70000, 't'));
+    ADD_FAILURE() << "accepted a 70000-character name";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u) << "the message quotes the name whole";
+    EXPECT_NE(std::string(e.what()).find("70003 characters long"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Ros2Types, RegisterRosidlTypeNamesKeyless) {
   const std::pair<const dds_topic_descriptor_t*, const char*> types[] = {
       {&geometry_msgs_msg_dds__Twist__desc, "geometry_msgs::msg::dds_::Twist_"},
