@@ -50,4 +50,41 @@ std::array<std::uint8_t, 6> EndSession() {
   return {stop[0], stop[1], stop[2], stop[3], stop[4], kStart};
 }
 
+Decoder::Step Decoder::Feed(std::uint8_t byte) {
+  Step step;
+  if (in_drive_) {
+    drive_[drive_bytes_++] = byte;
+    if (drive_bytes_ < drive_.size()) return step;
+    // Big-endian two's complement: the conversion from uint16 is modulo 2^16.
+    const auto word = [&](std::size_t i) {
+      return static_cast<std::int16_t>(static_cast<std::uint16_t>(drive_[i] << 8 | drive_[i + 1]));
+    };
+    in_drive_ = false;
+    drive_bytes_ = 0;
+    step.kind = Step::Kind::kCommand;
+    step.command = {Received::Op::kDriveDirect, {word(0), word(2)}};
+    return step;
+  }
+  step.kind = Step::Kind::kCommand;
+  switch (byte) {
+    case kStart:
+      step.command.op = Received::Op::kStart;
+      return step;
+    case kSafe:
+      step.command.op = Received::Op::kSafe;
+      return step;
+    case kFull:
+      step.command.op = Received::Op::kFull;
+      return step;
+    case kDriveDirect:
+      in_drive_ = true;
+      step.kind = Step::Kind::kNeedMore;
+      return step;
+    default:
+      step.kind = Step::Kind::kUnknownOpcode;
+      step.byte = byte;
+      return step;
+  }
+}
+
 }  // namespace swarm::driver::oi

@@ -267,6 +267,42 @@ TEST(DriverOi, SessionOpensWithStartAndModeAndEndsStoppedInPassive) {
   EXPECT_EQ(oi::EndSession(), (std::array<std::uint8_t, 6>{145, 0, 0, 0, 0, 128}));
 }
 
+TEST(DriverOi, DecoderReadsBackWhatTheDriverSendsAndFlagsOtherBytes) {
+  using Op = oi::Received::Op;
+  using Kind = oi::Decoder::Step::Kind;
+  std::vector<std::uint8_t> bytes;
+  const auto add = [&](const auto& b) { bytes.insert(bytes.end(), b.begin(), b.end()); };
+  add(oi::StartSession(OiMode::kFull));
+  add(oi::DriveDirect({-500, 37}));
+  bytes.push_back(7);  // no opcode
+  add(oi::EndSession());
+  oi::Decoder decoder;
+  std::vector<oi::Received> got;
+  std::vector<std::uint8_t> unknown;
+  for (std::uint8_t b : bytes) {
+    const auto step = decoder.Feed(b);
+    if (step.kind == Kind::kCommand) got.push_back(step.command);
+    if (step.kind == Kind::kUnknownOpcode) unknown.push_back(step.byte);
+  }
+  EXPECT_FALSE(decoder.InCommand());
+  ASSERT_EQ(got.size(), 5u);
+  EXPECT_EQ(got[0].op, Op::kStart);
+  EXPECT_EQ(got[1].op, Op::kFull);
+  EXPECT_EQ(got[2].op, Op::kDriveDirect);
+  EXPECT_EQ(got[2].wheels, (oi::WheelSpeeds{-500, 37}));
+  EXPECT_EQ(got[3].wheels, (oi::WheelSpeeds{0, 0}));
+  EXPECT_EQ(got[4].op, Op::kStart);
+  EXPECT_EQ(unknown, std::vector<std::uint8_t>{7});
+  // Inside a Drive Direct every byte is data, opcodes' values included.
+  EXPECT_EQ(decoder.Feed(oi::kDriveDirect).kind, Kind::kNeedMore);
+  for (std::uint8_t b : {oi::kStart, oi::kSafe, oi::kFull}) {
+    EXPECT_EQ(decoder.Feed(b).kind, Kind::kNeedMore);
+  }
+  const auto last = decoder.Feed(oi::kDriveDirect);
+  ASSERT_EQ(last.kind, Kind::kCommand);
+  EXPECT_EQ(last.command.wheels, (oi::WheelSpeeds{-32637, -31599}));  // 0x8083, 0x8491
+}
+
 TEST(DriverTwist, UnicycleIsLinearXAndAngularZ) {
   const auto t = TwistFor(RobotModel::kUnicycle, Unicycle(0.3, -0.4), 1.0);
   EXPECT_EQ(t.linear.x, 0.3);

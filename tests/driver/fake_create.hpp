@@ -1,8 +1,9 @@
 #pragma once
 // A fake iRobot Create on a pseudo-terminal: the driver opens the slave side as its serial port;
-// a thread reads the master side and decodes every byte as the Open Interface would. Only the
-// opcodes the driver may send are known (Start 128, Safe 131, Full 132, Drive Direct 145 with
-// four data bytes in -500..500 mm/s); anything else is recorded as an error.
+// a thread reads the master side and decodes every byte as the Open Interface would
+// (driver::oi::Decoder). Only the opcodes the driver may send are known (Start 128, Safe 131,
+// Full 132, Drive Direct 145 with four data bytes in -500..500 mm/s); anything else is recorded
+// as an error.
 
 #include <poll.h>
 #include <pty.h>
@@ -125,43 +126,30 @@ class FakeCreate {
   }
 
   void Decode(std::uint8_t b) {
+    using Kind = driver::oi::Decoder::Step::Kind;
+    using Op = driver::oi::Received::Op;
     std::lock_guard lock(mutex_);
-    const auto now = std::chrono::steady_clock::now();
-    if (!drive_.empty()) {
-      drive_.push_back(b);
-      if (drive_.size() < 5) return;
-      const auto word = [&](int i) {
-        return static_cast<std::int16_t>(
-            static_cast<std::uint16_t>(drive_[i] << 8 | drive_[i + 1]));
-      };
-      OiEvent e{OiEvent::kDriveDirect, {word(1), word(3)}, now};
-      if (std::abs(e.wheels.right_mmps) > 500 || std::abs(e.wheels.left_mmps) > 500) {
-        errors_.push_back(e.Describe() + " outside -500..500 mm/s");
-      }
-      events_.push_back(e);
-      drive_.clear();
+    const auto step = decoder_.Feed(b);
+    if (step.kind == Kind::kNeedMore) return;
+    if (step.kind == Kind::kUnknownOpcode) {
+      char text[64];
+      std::snprintf(text, sizeof text, "unknown byte 0x%02X after %zu commands", step.byte,
+                    events_.size());
+      errors_.push_back(text);
       return;
     }
-    switch (b) {
-      case driver::oi::kStart:
-        events_.push_back({OiEvent::kStart, {}, now});
-        return;
-      case driver::oi::kSafe:
-        events_.push_back({OiEvent::kSafe, {}, now});
-        return;
-      case driver::oi::kFull:
-        events_.push_back({OiEvent::kFull, {}, now});
-        return;
-      case driver::oi::kDriveDirect:
-        drive_.push_back(b);
-        return;
-      default: {
-        char text[64];
-        std::snprintf(text, sizeof text, "unknown byte 0x%02X after %zu commands", b,
-                      events_.size());
-        errors_.push_back(text);
-      }
+    static_assert(static_cast<int>(Op::kStart) == OiEvent::kStart &&
+                  static_cast<int>(Op::kSafe) == OiEvent::kSafe &&
+                  static_cast<int>(Op::kFull) == OiEvent::kFull &&
+                  static_cast<int>(Op::kDriveDirect) == OiEvent::kDriveDirect);
+    const OiEvent e{static_cast<OiEvent::Op>(step.command.op), step.command.wheels,
+                    std::chrono::steady_clock::now()};
+    const int limit = driver::oi::kMaxWheelSpeedMmps;
+    if (e.op == OiEvent::kDriveDirect &&
+        (std::abs(e.wheels.right_mmps) > limit || std::abs(e.wheels.left_mmps) > limit)) {
+      errors_.push_back(e.Describe() + " outside -500..500 mm/s");
     }
+    events_.push_back(e);
   }
 
   int master_ = -1;
@@ -171,7 +159,7 @@ class FakeCreate {
   mutable std::mutex mutex_;
   Events events_;
   std::vector<std::string> errors_;
-  std::vector<std::uint8_t> drive_;  ///< A Drive Direct being read (opcode first).
+  driver::oi::Decoder decoder_;
   std::thread reader_;
 };
 

@@ -14,6 +14,7 @@
 /// session with Start (back to Passive), which both accept.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 
 #include "swarm/driver/config.hpp"
@@ -50,5 +51,37 @@ std::array<std::uint8_t, 5> DriveDirect(WheelSpeeds speeds);
 
 /// Drive Direct 0 0, then Start: stop and return to Passive mode, ending a session.
 std::array<std::uint8_t, 6> EndSession();
+
+/// One command as the robot receives it.
+struct Received {
+  enum class Op { kStart, kSafe, kFull, kDriveDirect };
+  Op op = Op::kStart;
+  WheelSpeeds wheels;  ///< kDriveDirect only; as sent, so possibly outside the OI's range.
+};
+
+/// The robot's side of the byte stream, for the four commands above: what the Open Interface
+/// makes of each byte it reads (tests' fake Create and fuzz/ use it). Copyable.
+class Decoder {
+ public:
+  /// What one byte completed.
+  struct Step {
+    enum class Kind {
+      kNeedMore,       ///< Inside a Drive Direct.
+      kCommand,        ///< `command` is complete.
+      kUnknownOpcode,  ///< `byte` is no opcode of the four (the driver never sends it).
+    };
+    Kind kind = Kind::kNeedMore;
+    Received command;
+    std::uint8_t byte = 0;
+  };
+  Step Feed(std::uint8_t byte);
+  /// True after a Drive Direct opcode until its four data bytes are in.
+  bool InCommand() const { return in_drive_; }
+
+ private:
+  bool in_drive_ = false;
+  std::array<std::uint8_t, 4> drive_{};  ///< The Drive Direct's data bytes so far.
+  std::size_t drive_bytes_ = 0;          ///< How many.
+};
 
 }  // namespace swarm::driver::oi
