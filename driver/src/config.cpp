@@ -9,9 +9,6 @@ namespace {
 using swarm::config::Reader;
 using swarm::config::Render;
 
-constexpr const char* kRosNameRule =
-    "tokens of [A-Za-z0-9_] separated by '/', none starting with a digit, no trailing '/'";
-
 CreateOiConfig ParseCreateOi(const Reader& r, const YAML::Node& node) {
   const std::string b = "create_oi";
   r.Fields(node, b, {"port", "baud", "mode", "wheelbase", "max_wheel_speed"});
@@ -27,7 +24,8 @@ CreateOiConfig ParseCreateOi(const Reader& r, const YAML::Node& node) {
   if (const YAML::Node mode = node["mode"]) {
     c.mode = r.OneOf(mode, b + ".mode", {"safe", "full"}) == "safe" ? OiMode::kSafe : OiMode::kFull;
   }
-  c.wheelbase_m = r.Positive(r.Required(node, "wheelbase", b + ".wheelbase"), b + ".wheelbase");
+  c.wheelbase_m = r.InRange(r.Required(node, "wheelbase", b + ".wheelbase"), b + ".wheelbase",
+                            kMinWheelbaseM, kMaxWheelbaseM);
   if (const YAML::Node max = node["max_wheel_speed"]) {
     c.max_wheel_speed_mps = r.Positive(max, b + ".max_wheel_speed");
     if (c.max_wheel_speed_mps > 0.5) {
@@ -44,20 +42,15 @@ CmdVelConfig ParseCmdVel(const Reader& r, const YAML::Node& node) {
   CmdVelConfig c;
   const YAML::Node ns = r.Required(node, "namespace", b + ".namespace");
   c.ros_namespace = r.String(ns, b + ".namespace");
-  try {
-    dds::ros2::TopicName(c.ros_namespace, c.topic);
-  } catch (const std::invalid_argument&) {
-    r.Fail(ns, b + ".namespace", c.ros_namespace,
-           std::string("must be a ROS 2 namespace (") + kRosNameRule + "; \"/\" for none)");
+  if (const std::string problem = dds::ros2::NamespaceProblem(c.ros_namespace); !problem.empty()) {
+    r.Fail(ns, b + ".namespace", Render(ns),
+           "must be a ROS 2 namespace (\"/\" for none), but it " + problem);
   }
-  if (const YAML::Node topic = node["topic"]) {
-    c.topic = r.String(topic, b + ".topic");
-    try {
-      dds::ros2::TopicName(c.ros_namespace, c.topic);
-    } catch (const std::invalid_argument&) {
-      r.Fail(topic, b + ".topic", c.topic,
-             std::string("must be a ROS 2 topic name (") + kRosNameRule + ")");
-    }
+  if (const YAML::Node topic = node["topic"]) c.topic = r.String(topic, b + ".topic");
+  if (const std::string problem = dds::ros2::TopicNameProblem(c.ros_namespace, c.topic);
+      !problem.empty()) {
+    r.Fail(node["topic"], b + ".topic", Render(YAML::Node(c.topic)),
+           "must be a ROS 2 topic name, but it " + problem, node);
   }
   c.dds_topic = dds::ros2::TopicName(c.ros_namespace, c.topic);
   if (const YAML::Node domain = node["domain"]) {
@@ -72,10 +65,13 @@ DriverConfig Parse(const YAML::Node& root, const std::string& source_name) {
   DriverConfig c;
   const std::string kind =
       r.OneOf(r.Required(root, "kind", "kind"), "kind", {"create_oi", "ros2_cmd_vel"});
+  // Bounds and their reasons: config.hpp.
   if (const YAML::Node t = root["command_timeout"]) {
-    c.command_timeout_s = r.Positive(t, "command_timeout");
+    c.command_timeout_s = r.InRange(t, "command_timeout", kMinTimeoutS, kMaxCommandTimeoutS);
   }
-  if (const YAML::Node t = root["pose_timeout"]) c.pose_timeout_s = r.Positive(t, "pose_timeout");
+  if (const YAML::Node t = root["pose_timeout"]) {
+    c.pose_timeout_s = r.InRange(t, "pose_timeout", kMinTimeoutS, kMaxPoseTimeoutS);
+  }
   const std::string other = kind == "create_oi" ? "ros2_cmd_vel" : "create_oi";
   if (const YAML::Node block = root[other]) {
     r.Fail(block, other, "", "is only allowed with kind: " + other + " (kind is " + kind + ")",

@@ -256,6 +256,17 @@ TEST(DriverProcess, BadConfigExitsTwoNamingFileLineAndField) {
                  config.string() + ":7:9: create_oi.mode = turbo: must be one of safe, full"));
 }
 
+TEST(DriverProcess, OverlongRosTopicExitsTwoBeforeJoiningDds) {
+  // It reached dds_create_writer, which crashed on a 70 000-character topic name.
+  const auto config =
+      ConfigFile("driver_long_topic", "d.yaml",
+                 "kind: ros2_cmd_vel\nros2_cmd_vel:\n  namespace: /robot1\n  topic: " +
+                     std::string(70000, 't') + "\n");
+  const ProcessResult r = RunDriver("--domain 217 --id 1", config);
+  EXPECT_TRUE(ExitedWith(r, 2, config.string() + ":4:10: ros2_cmd_vel.topic = ttt"));
+  EXPECT_TRUE(ExitedWith(r, 2, "is 70008 characters long with its namespace; ROS 2 allows 247"));
+}
+
 TEST(DriverProcess, UnknownIdExitsTwo) {
   const auto config = CreateConfigFile("driver_unknown_id", "/dev/null", "safe");
   EXPECT_TRUE(ExitedWith(RunDriver("--domain 217 --id 99", config), 2,

@@ -399,19 +399,42 @@ TEST(DriverConfig, ErrorsNameFileLineColumnFieldAndValue) {
        "d.yaml:5:9: create_oi.mode = turbo: must be one of safe, full"},
       {oi + "  baud: 115200\n", "d.yaml:3:3: create_oi.wheelbase: is required"},
       {oi + "  baud: 115200\n  wheelbase: -0.2\n",
-       "d.yaml:5:14: create_oi.wheelbase = -0.2: must be > 0"},
+       "d.yaml:5:14: create_oi.wheelbase = -0.2: must be from 0.05 to 1"},
+      {oi + "  baud: 115200\n  wheelbase: 235\n",
+       "d.yaml:5:14: create_oi.wheelbase = 235: must be from 0.05 to 1"},
       {oi + "  baud: 115200\n  wheelbase: 0.2\n  max_wheel_speed: 0.6\n",
        "d.yaml:6:20: create_oi.max_wheel_speed = 0.6: must be <= 0.5 m/s"},
       {oi + "  baud: 115200\n  wheelbase: 0.2\n  speed: 1\n",
        "d.yaml:6:3: create_oi.speed = 1: unknown field"},
-      {"kind: create_oi\ncommand_timeout: 0\n", "d.yaml:2:18: command_timeout = 0: must be > 0"},
+      {"kind: create_oi\ncommand_timeout: 0\n",
+       "d.yaml:2:18: command_timeout = 0: must be from 0.01 to 2"},
+      {"kind: create_oi\ncommand_timeout: 1e9\n",
+       "d.yaml:2:18: command_timeout = 1e9: must be from 0.01 to 2"},
+      {"kind: create_oi\npose_timeout: 5\n",
+       "d.yaml:2:15: pose_timeout = 5: must be from 0.01 to 1"},
       {"kind: create_oi\npose_timeout: soon\n",
        "d.yaml:2:15: pose_timeout = soon: must be a number"},
       {ros + "  topic: cmd_vel\n", "d.yaml:3:3: ros2_cmd_vel.namespace: is required"},
       {ros + "  namespace: /1robot\n",
-       "d.yaml:3:14: ros2_cmd_vel.namespace = /1robot: must be a ROS 2 namespace"},
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /1robot: must be a ROS 2 namespace (\"/\" for none), "
+       "but it has a token starting with a digit ('1robot')"},
+      {ros + "  namespace: /robot1/\n",
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /robot1/: must be a ROS 2 namespace (\"/\" for "
+       "none), "
+       "but it ends with '/'"},
+      {ros + "  namespace: /" + std::string(245, 'n') + "\n",
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /nnnnn"},
       {ros + "  namespace: /robot1\n  topic: cmd vel\n",
-       "d.yaml:4:10: ros2_cmd_vel.topic = cmd vel: must be a ROS 2 topic name"},
+       "d.yaml:4:10: ros2_cmd_vel.topic = cmd vel: must be a ROS 2 topic name, but it contains ' ' "
+       "(allowed: A-Z, a-z, 0-9, '_', '/')"},
+      {ros + "  namespace: /robot1\n  topic: ~/cmd_vel\n",
+       "d.yaml:4:10: ros2_cmd_vel.topic = ~/cmd_vel: must be a ROS 2 topic name, but it uses the "
+       "substitution '~'"},
+      {ros + "  namespace: /robot1\n  topic: " + std::string(70000, 't') + "\n",
+       "d.yaml:4:10: ros2_cmd_vel.topic = ttttt"},
+      {ros + "  namespace: /" + std::string(240, 'n') + "\n",  // with the default topic cmd_vel
+       "d.yaml:3:3: ros2_cmd_vel.topic = cmd_vel: must be a ROS 2 topic name, but it is 249 "
+       "characters long with its namespace; ROS 2 allows 247"},
       {ros + "  namespace: /robot1\n  domain: 300\n",
        "d.yaml:4:11: ros2_cmd_vel.domain = 300: must be a DDS domain id from 0 to 232"},
       {"kind: [create_oi\n", "d.yaml:2:1: "},
@@ -427,6 +450,37 @@ TEST(DriverConfig, ErrorsNameFileLineColumnFieldAndValue) {
           << c.yaml;
     }
   }
+}
+
+TEST(DriverConfig, RosNamesAreBoundedByRos2sLengthLimits) {
+  // 247 characters for a fully qualified topic name, 245 for a namespace (rmw's limits).
+  const auto error = [](const std::string& ns, const std::string& topic) -> std::string {
+    try {
+      LoadDriverConfigText(
+          "kind: ros2_cmd_vel\nros2_cmd_vel: {namespace: " + ns + ", topic: " + topic + "}\n",
+          "d.yaml");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string ns = "/" + std::string(244, 'n');  // 245: the longest namespace
+  EXPECT_EQ(error(ns, "x"), "");                       // 247: the longest topic name
+  EXPECT_EQ(std::get<CmdVelConfig>(LoadDriverConfigText("kind: ros2_cmd_vel\nros2_cmd_vel: "
+                                                        "{namespace: " +
+                                                            ns + ", topic: x}\n",
+                                                        "d.yaml")
+                                       .robot)
+                .dds_topic.size(),
+            2u + 247u);
+  EXPECT_NE(error(ns, "xy").find("ros2_cmd_vel.topic = xy: must be a ROS 2 topic name, but it is "
+                                 "248 characters long with its namespace; ROS 2 allows 247"),
+            std::string::npos);
+  EXPECT_NE(error(ns + "n", "x").find("but it is 246 characters long; ROS 2 allows 245"),
+            std::string::npos);
+  EXPECT_NE(error("/", "/" + std::string(70000, 't'))
+                .find("but it is 70001 characters long; ROS 2 allows 247"),
+            std::string::npos);
 }
 
 TEST(DriverConfig, MissingFileIsNamed) {
