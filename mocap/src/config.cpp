@@ -142,13 +142,12 @@ Ros2Config ParseRos2(const Reader& r, const YAML::Node& node, const std::string&
       [&](const std::string& f, const YAML::Node& topic, const YAML::Node& robot) {
         Ros2BodyConfig body;
         body.topic = r.String(topic, f + ".topic");
-        try {
-          body.dds_topic = dds::ros2::TopicName("", body.topic);
-        } catch (const std::invalid_argument&) {
-          r.Fail(topic, f + ".topic", body.topic,
-                 "must be a ROS 2 topic name: tokens of [A-Za-z0-9_] separated by single '/', none "
-                 "starting with a digit, no trailing '/'");
+        if (const std::string problem = dds::ros2::TopicNameProblem("", body.topic);
+            !problem.empty()) {
+          r.Fail(topic, f + ".topic", Render(topic),
+                 "must be a ROS 2 topic name, but it " + problem);
         }
+        body.dds_topic = dds::ros2::TopicName("", body.topic);
         const auto [first, fresh] = topics.emplace(body.dds_topic, f + ".topic");
         if (!fresh) {
           r.Fail(topic, f + ".topic", body.topic,
@@ -188,7 +187,9 @@ FrameMapping ParseFrame(const Reader& r, const YAML::Node& frame) {
                  " (the plane's headings turn counter-clockwise about it)");
     }
   }
-  if (frame["yaw_offset"]) m.yaw_offset = r.Number(frame["yaw_offset"], "frame.yaw_offset");
+  if (frame["yaw_offset"]) {
+    m.yaw_offset = r.InRange(frame["yaw_offset"], "frame.yaw_offset", -2 * M_PI, 2 * M_PI);
+  }
   return m;
 }
 
@@ -232,16 +233,20 @@ BridgeConfig Parse(const YAML::Node& root, const Reader& r) {
     }
   }
   if (const YAML::Node frame = root["frame"]) c.frame = ParseFrame(r, frame);
-  if (root["stale_after"]) c.stale_after_s = r.Positive(root["stale_after"], "stale_after");
-  if (root["rate"]) {
-    c.rate_hz = r.Positive(root["rate"], "rate");
-    if (c.rate_hz > 10000)
-      r.Fail(root["rate"], "rate", Render(root["rate"]), "must be <= 10000 Hz");
+  // Bounds and their reasons: config.hpp.
+  if (root["stale_after"]) {
+    c.stale_after_s =
+        r.InRange(root["stale_after"], "stale_after", kMinStaleAfterS, kMaxStaleAfterS);
   }
-  if (root["quaternion_tolerance"]) {
-    c.quaternion_tolerance = r.Positive(root["quaternion_tolerance"], "quaternion_tolerance");
+  if (root["rate"]) c.rate_hz = r.InRange(root["rate"], "rate", kMinRateHz, kMaxRateHz);
+  if (const YAML::Node q = root["quaternion_tolerance"]) {
+    r.Positive(q, "quaternion_tolerance");
+    c.quaternion_tolerance = r.InRange(q, "quaternion_tolerance", 0, kMaxQuaternionTolerance);
   }
-  if (root["reconnect_max"]) c.reconnect_max_s = r.Positive(root["reconnect_max"], "reconnect_max");
+  if (root["reconnect_max"]) {
+    c.reconnect_max_s =
+        r.InRange(root["reconnect_max"], "reconnect_max", kMinReconnectMaxS, kMaxReconnectMaxS);
+  }
   return c;
 }
 

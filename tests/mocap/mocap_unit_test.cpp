@@ -256,8 +256,17 @@ TEST(BridgeConfig, ErrorsNameFileLineFieldAndValue) {
   ExpectError(t + "frame: {x_axis: w}\n", "bad.yaml:2:17: frame.x_axis = w: must be one of");
   ExpectError(t + "frame: {x_axis: x, y_axis: -x}\n", "frame.y_axis = -x: must be perpendicular");
   ExpectError(t + "frame: {yaw: -z}\n", "frame.yaw = -z: must be the vertical axis");
-  ExpectError(t + "stale_after: -1\n", "bad.yaml:2:14: stale_after = -1: must be > 0");
+  ExpectError(t + "stale_after: -1\n", "bad.yaml:2:14: stale_after = -1: must be from 0.001 to 1");
+  ExpectError(t + "stale_after: 1e9\n",
+              "bad.yaml:2:14: stale_after = 1e9: must be from 0.001 to 1");
   ExpectError(t + "rate: fast\n", "rate = fast: must be a number");
+  ExpectError(t + "rate: 1e-300\n", "bad.yaml:2:7: rate = 1e-300: must be from 1 to 10000");
+  ExpectError(t + "rate: 20000\n", "rate = 20000: must be from 1 to 10000");
+  ExpectError(t + "reconnect_max: 1e12\n", "reconnect_max = 1e12: must be from 0.1 to 60");
+  ExpectError(t + "quaternion_tolerance: 0\n", "quaternion_tolerance = 0: must be > 0");
+  ExpectError(t + "quaternion_tolerance: 2\n", "quaternion_tolerance = 2: must be from 0 to 1");
+  ExpectError(t + "frame: {yaw_offset: 90}\n",
+              "bad.yaml:2:21: frame.yaw_offset = 90: must be from -6.28319 to 6.28319");
   ExpectError(t + "colour: red\n", "bad.yaml:2:1: colour = red: unknown field (known: trackers, ");
   ExpectError("trackers: [{address: nohost, bodies: [{sensor: 0, robot: 0}]}]\n",
               "trackers[0].address = nohost: must be NAME@HOST[:PORT]");
@@ -314,8 +323,14 @@ TEST(BridgeConfig, Ros2ErrorsNameFileLineFieldAndValue) {
       "bad.yaml:4:15: ros2.bodies[1].topic = /robot-2/pose: must be a ROS 2 topic name");
   ExpectError("ros2: {bodies: [{topic: 1robot/pose, robot: 1}]}\n",
               "bad.yaml:1:25: ros2.bodies[0].topic = 1robot/pose: must be a ROS 2 topic name");
-  ExpectError("ros2: {bodies: [{topic: /robot1/pose/, robot: 1}]}\n",
-              "ros2.bodies[0].topic = /robot1/pose/: must be a ROS 2 topic name");
+  ExpectError(
+      "ros2: {bodies: [{topic: /robot1/pose/, robot: 1}]}\n",
+      "ros2.bodies[0].topic = /robot1/pose/: must be a ROS 2 topic name, but it ends with '/'");
+  ExpectError("ros2: {bodies: [{topic: /r/" + std::string(70000, 'p') + ", robot: 1}]}\n",
+              "bad.yaml:1:25: ros2.bodies[0].topic = /r/ppp");
+  ExpectError("ros2: {bodies: [{topic: " + std::string(247, 'p') + ", robot: 1}]}\n",
+              "must be a ROS 2 topic name, but it is 248 characters long with its namespace; ROS 2 "
+              "allows 247");
   ExpectError(t + "ros2: {bodies: [{topic: /r/pose, robot: 1}]}\n",
               "bad.yaml:2:41: ros2.bodies[0].robot = 1: is mapped twice (also "
               "trackers[0].bodies[0].robot)");

@@ -28,12 +28,17 @@
 ///                                    # at tracker position p is at (p.x_axis - x0, p.y_axis - y0)
 ///   yaw: z                           # the vertical axis headings turn about; must be
 ///                                    # x_axis cross y_axis (checked; a mirrored frame is refused)
-///   yaw_offset: 0.0                  # rad added to every heading (marker set mounted rotated)
-/// stale_after: 0.05                  # s without a report before a body is valid = false
-/// rate: 100                          # Hz, PoseFrames published per second
-/// quaternion_tolerance: 0.01         # reports with | |q| - 1 | above it are dropped
-/// reconnect_max: 2.0                 # s, cap of the reconnect backoff (starts at 0.1 s)
+///   yaw_offset: 0.0                  # rad added to every heading (marker set mounted
+///                                    # rotated), -2 pi..2 pi (more is degrees by mistake)
+/// stale_after: 0.05                  # s without a report before a body is valid = false,
+///                                    # 0.001..1
+/// rate: 100                          # Hz, PoseFrames published per second, 1..10000
+/// quaternion_tolerance: 0.01         # reports with | |q| - 1 | above it are dropped, (0, 1]
+/// reconnect_max: 2.0                 # s, cap of the reconnect backoff (starts at 0.1 s),
+///                                    # 0.1..60
 /// ```
+/// ROS 2 topic names follow ROS 2's rules, length included (dds/ros2.hpp). Why the numbers are
+/// bounded: the constants below.
 /// Heading: the body's orientation q rotates the plane's +x axis (given in tracker axes);
 /// theta = atan2 of that vector's y_axis and x_axis components, plus yaw_offset. So heading 0
 /// is a body whose tracker-reported orientation is identity, and for a level body it is the
@@ -58,6 +63,21 @@ namespace swarm::mocap {
 
 /// A bad config file (swarm::config's: the message says where and what).
 using ConfigError = config::ConfigError;
+
+/// stale_after bounds, s. Below 1 ms is below the tracker's own period at any rate it has; above
+/// 1 s a lost body is still published as valid while a robot at 0.5 m/s moves 0.5 m.
+inline constexpr double kMinStaleAfterS = 0.001;
+inline constexpr double kMaxStaleAfterS = 1.0;
+/// rate bounds, Hz. Below 1 Hz every frame is stale to its consumers (agents act on frames up to
+/// 50 ms old); above 10 kHz is beyond any tracker and a busy loop.
+inline constexpr double kMinRateHz = 1.0;
+inline constexpr double kMaxRateHz = 10000.0;
+/// Largest quaternion_tolerance: a quaternion whose norm is off by more than 1 is no rotation.
+inline constexpr double kMaxQuaternionTolerance = 1.0;
+/// reconnect_max bounds, s: the backoff starts at 0.1 s; a tracker server that comes back is
+/// reconnected at most a minute later.
+inline constexpr double kMinReconnectMaxS = 0.1;
+inline constexpr double kMaxReconnectMaxS = 60.0;
 
 /// One signed tracker axis: index 0..2 and sign +-1.
 struct Axis {
