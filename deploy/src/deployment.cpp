@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <regex>
 #include <set>
@@ -14,6 +15,30 @@ namespace {
 
 namespace fs = std::filesystem;
 using Kind = ProcessSpec::Kind;
+
+/// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past
+/// U+10FFFF).
+bool IsUtf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    const int extra = b < 0x80           ? 0
+                      : (b >> 5) == 0x6  ? 1
+                      : (b >> 4) == 0xE  ? 2
+                      : (b >> 3) == 0x1E ? 3
+                                         : -1;
+    if (extra < 0 || i + extra >= s.size()) return false;
+    std::uint32_t cp = extra == 0 ? b : b & (0x3F >> extra);
+    for (int k = 1; k <= extra; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c >> 6) != 0x2) return false;
+      cp = cp << 6 | (c & 0x3F);
+    }
+    static constexpr std::uint32_t kMinOf[] = {0, 0x80, 0x800, 0x10000};
+    if (cp < kMinOf[extra] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += extra + 1;
+  }
+  return true;
+}
 
 const std::map<std::string, Kind> kKinds = {
     {"coordinator", Kind::kCoordinator}, {"simworld", Kind::kSimworld}, {"mocap", Kind::kMocap},
@@ -32,8 +57,9 @@ class Parser {
     d.source = file_;
     const YAML::Node name = reader_.Required(root_, "name", "name");
     d.name = reader_.String(name, "name");
-    if (!std::regex_match(d.name, std::regex("[a-z0-9_-]+"))) {
-      reader_.Fail(name, "name", d.name, "must match [a-z0-9_-]+ (it names files and units)");
+    if (!std::regex_match(d.name, std::regex("[a-z0-9_-]{1,64}"))) {
+      reader_.Fail(name, "name", config::Render(name),
+                   "must match [a-z0-9_-]{1,64} (it names files and systemd units)");
     }
     const YAML::Node scenario = reader_.Required(root_, "scenario", "scenario");
     d.scenario_file = File(scenario, "scenario");
@@ -43,9 +69,20 @@ class Parser {
     if (root_["spdp_interval"]) {
       d.spdp_interval_s = reader_.InRange(root_["spdp_interval"], "spdp_interval", 0.05, 30.0);
     }
-    if (root_["bin_dir"]) d.bin_dir = AbsoluteDir(root_["bin_dir"], "bin_dir");
-    if (root_["install_dir"]) d.install_dir = AbsoluteDir(root_["install_dir"], "install_dir");
-    if (root_["start_wait"]) d.start_wait_s = reader_.Positive(root_["start_wait"], "start_wait");
+    if (const YAML::Node bin = root_["bin_dir"]) {
+      d.bin_dir = AbsoluteDir(bin, "bin_dir", false);
+      if (d.bin_dir.find_first_of("\"'\\") != std::string::npos) {
+        reader_.Fail(bin, "bin_dir", config::Render(bin),
+                     "must not contain quotes or '\\': systemd refuses such a program path");
+      }
+    }
+    if (root_["install_dir"]) {
+      d.install_dir = AbsoluteDir(root_["install_dir"], "install_dir", true);
+    }
+    if (root_["start_wait"]) {
+      d.start_wait_s =
+          reader_.InRange(root_["start_wait"], "start_wait", kMinStartWaitS, kMaxStartWaitS);
+    }
     const YAML::Node hosts = reader_.Sequence(reader_.Required(root_, "hosts", "hosts"), "hosts");
     std::set<std::string> names, addresses;
     for (std::size_t i = 0; i < hosts.size(); ++i) {
@@ -72,10 +109,43 @@ class Parser {
     return fs::weakly_canonical(full);
   }
 
-  std::string AbsoluteDir(const YAML::Node& node, const std::string& field) const {
+  /// A string that goes into launch scripts and units, where it is quoted (emit.cpp): refused
+  /// only when no quoting carries it (control characters, invalid UTF-8) or it is too long.
+  std::string Word(const YAML::Node& node, const std::string& field) const {
     const std::string s = reader_.String(node, field);
-    if (s.front() != '/') reader_.Fail(node, field, s, "must be an absolute path on the hosts");
+    if (s.size() > kMaxWordBytes) {
+      reader_.Fail(node, field, config::Render(node),
+                   "is " + std::to_string(s.size()) + " bytes long; at most " +
+                       std::to_string(kMaxWordBytes) + " (PATH_MAX, with room for file names)");
+    }
+    const auto control = std::find_if(s.begin(), s.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+    });
+    if (control != s.end()) {
+      reader_.Fail(node, field, config::Render(node),
+                   "contains a control character (code " +
+                       std::to_string(static_cast<unsigned char>(*control)) +
+                       "), which launch scripts and systemd units cannot carry");
+    }
+    if (!IsUtf8(s)) reader_.Fail(node, field, config::Render(node), "is not valid UTF-8");
     return s;
+  }
+
+  /// An absolute directory on the hosts, lexically normalised, without a trailing '/'.
+  /// `in_uri`: it becomes part of CYCLONEDDS_URI, whose file list is comma-separated.
+  std::string AbsoluteDir(const YAML::Node& node, const std::string& field, bool in_uri) const {
+    const std::string s = Word(node, field);
+    if (s.front() != '/') {
+      reader_.Fail(node, field, config::Render(node), "must be an absolute path on the hosts");
+    }
+    if (in_uri && s.find(',') != std::string::npos) {
+      reader_.Fail(
+          node, field, config::Render(node),
+          "must not contain ',': CYCLONEDDS_URI separates configuration files with commas");
+    }
+    std::string normal = fs::path(s).lexically_normal().string();
+    while (normal.size() > 1 && normal.back() == '/') normal.pop_back();
+    return normal;
   }
 
   HostSpec Host(const YAML::Node& node, const std::string& field) const {
@@ -83,19 +153,22 @@ class Parser {
     HostSpec h;
     const YAML::Node name = reader_.Required(node, "name", field + ".name");
     h.name = reader_.String(name, field + ".name");
-    if (!std::regex_match(h.name, std::regex("[A-Za-z0-9_-]+"))) {
-      reader_.Fail(name, field + ".name", h.name, "must match [A-Za-z0-9_-]+");
+    if (!std::regex_match(h.name, std::regex("[A-Za-z0-9_-]{1,63}"))) {
+      reader_.Fail(name, field + ".name", config::Render(name),
+                   "must match [A-Za-z0-9_-]{1,63} (a host name label; it names directories)");
     }
     const YAML::Node address = reader_.Required(node, "address", field + ".address");
     h.address = reader_.String(address, field + ".address");
     in_addr parsed{};
     if (inet_pton(AF_INET, h.address.c_str(), &parsed) != 1) {
-      reader_.Fail(address, field + ".address", h.address, "must be a dotted IPv4 address");
+      reader_.Fail(address, field + ".address", config::Render(address),
+                   "must be a dotted IPv4 address");
     }
     const YAML::Node iface = reader_.Required(node, "interface", field + ".interface");
     h.interface = reader_.String(iface, field + ".interface");
     if (!std::regex_match(h.interface, std::regex("[A-Za-z0-9_.:-]{1,15}"))) {
-      reader_.Fail(iface, field + ".interface", h.interface, "is not an interface name");
+      reader_.Fail(iface, field + ".interface", config::Render(iface),
+                   "is not an interface name ([A-Za-z0-9_.:-]{1,15})");
     }
     if (node["xmit_loss_permille"]) {
       h.xmit_loss_permille =
@@ -134,13 +207,14 @@ class Parser {
     allow("strength", p.kind == Kind::kCoordinator);
     if (has_id) p.id = reader_.Int(node["id"], field + ".id");
     if (has_config) p.config = File(node["config"], field + ".config");
-    if (node["out"]) p.out = reader_.String(node["out"], field + ".out");
+    if (node["out"]) p.out = Word(node["out"], field + ".out");
     if (p.kind == Kind::kRecorder && p.out.empty()) p.out = "run";
-    if (node["strength"]) p.strength = reader_.IntInRange(node["strength"], field + ".strength", 1, 1 << 30);
+    if (node["strength"])
+      p.strength = reader_.IntInRange(node["strength"], field + ".strength", 1, 1 << 30);
     if (node["args"]) {
       const YAML::Node args = reader_.Sequence(node["args"], field + ".args");
       for (std::size_t i = 0; i < args.size(); ++i) {
-        p.args.push_back(reader_.String(args[i], field + ".args[" + std::to_string(i) + "]"));
+        p.args.push_back(Word(args[i], field + ".args[" + std::to_string(i) + "]"));
       }
     }
     return p;

@@ -8,9 +8,12 @@
 
 #include <chrono>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <sstream>
 
 #include "support/child.hpp"
+#include "support/emitted_words.hpp"
 #include "support/process.hpp"
 #include "swarm/dds/dds.hpp"
 #include "swarm/deploy/emit.hpp"
@@ -22,7 +25,9 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using swarm::testing::ReadText;
 using swarm::testing::RunCommand;
+using swarm::testing::ShellWords;
 using swarm::testing::TestDir;
+using swarm::testing::UnitWords;
 
 /// Base host with the world, coordinator and recorder, one host per robot with its agent.
 std::string LabYaml(const std::string& extra_top = "", const std::string& base_extra = "") {
@@ -117,6 +122,21 @@ TEST(Deployment, BadFilesNameFileLineFieldAndValue) {
        R"(hosts = 2 world processes: need exactly one simworld or mocap)"},
       {"same strength", LabYaml("", "      - {process: coordinator}\n"),
        R"(hosts\[0\].run\[3\].strength = 100: two coordinators with one strength)"},
+      {"newline in bin_dir",
+       replace("bin_dir: " + std::string(SWARM_BIN_DIR), "bin_dir: \"/opt/a\\nb\""),
+       R"(:4:\d+: bin_dir = /opt/a b: contains a control character \(code 10\))"},
+      {"comma in install_dir", LabYaml("install_dir: /opt/a,b\n"),
+       R"(install_dir = /opt/a,b: must not contain ',')"},
+      {"invalid UTF-8 in args",
+       replace("{process: coordinator}", "{process: coordinator, args: [a\xC3(]}"),
+       R"(hosts\[0\].run\[0\].args\[0\] = a.\(: is not valid UTF-8)"},
+      {"overlong out", replace("out: run", "out: " + std::string(4000, 'x')),
+       R"(hosts\[0\].run\[2\].out = x+\.\.\.: is 4000 bytes long; at most 3840)"},
+      {"start_wait", LabYaml("start_wait: 1e9\n"), R"(start_wait = 1e9: must be from 1 to 3600)"},
+      {"long host name", replace("name: robot2", "name: " + std::string(64, 'r')),
+       R"(hosts\[2\].name = r+: must match \[A-Za-z0-9_-\]\{1,63\})"},
+      {"quote in bin_dir", replace("bin_dir: " + std::string(SWARM_BIN_DIR), "bin_dir: /opt/it's"),
+       R"(:4:\d+: bin_dir = /opt/it's: must not contain quotes or '\\': systemd refuses)"},
       {"not a mapping", "- a\n- b\n", R"(the file must be a YAML mapping)"},
       {"yaml syntax", "name: [lab\n", R"(:\d+:\d+: )"},
   };
@@ -201,7 +221,7 @@ TEST(Deployment, EmitsEveryHostsFilesAndTheyPassBashAndSystemd) {
                             "/swarm-agent --domain 7 --scenario-wait 120 --id 2"),
             std::string::npos)
       << agent_unit;
-  EXPECT_NE(agent_unit.find("Environment=CYCLONEDDS_URI=file:///opt/swarm/robot2/cyclonedds.xml"),
+  EXPECT_NE(agent_unit.find("Environment=CYCLONEDDS_URI=file:///opt/swarm/robot2/cyclonedds.xml\n"),
             std::string::npos);
   const std::string base = ReadText(out / "base" / "launch.sh");
   // The world waits for coordinator + 4 agents + recorder.
@@ -223,7 +243,7 @@ TEST(Deployment, ShippedExampleEmitsAndItsConfigsAreCheckedToo) {
   EXPECT_TRUE(fs::exists(dir / "out" / "base" / "mocap.yaml"));
   EXPECT_TRUE(fs::exists(dir / "out" / "robot4" / "driver-4.yaml"));
   EXPECT_NE(ReadText(dir / "out" / "robot1" / "launch.sh")
-                .find("--id 1 --config \"$here/driver-1.yaml\""),
+                .find("--id 1 --config \"$here\"/driver-1.yaml"),
             std::string::npos);
   // A bad driver config fails the deployment, naming that file (not only on the robot).
   for (const char* f : {"lab.yaml", "create2.yaml", "create3.yaml", "mocap.yaml"}) {
@@ -240,6 +260,137 @@ TEST(Deployment, ShippedExampleEmitsAndItsConfigsAreCheckedToo) {
   EXPECT_NE(bad.output.find((dir / "create2.yaml").string() + ":"), std::string::npos)
       << bad.output;
   EXPECT_NE(bad.output.find("colour"), std::string::npos) << bad.output;
+}
+
+/// `s` as a single-quoted YAML scalar (only ' is special there, written '').
+std::string YamlQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
+}
+
+/// The value of `key=` in a unit's text (its first line with that key).
+std::string UnitValue(const std::string& unit, const std::string& key) {
+  const auto at = unit.find("\n" + key + "=");
+  if (at == std::string::npos) return "";
+  const auto start = at + key.size() + 2;
+  return unit.substr(start, unit.find('\n', start) - start);
+}
+
+/// argv (NUL-separated) of every stub run in `dir` (files argv.*), keyed by program name.
+std::multimap<std::string, std::vector<std::string>> StubRuns(const fs::path& dir) {
+  std::multimap<std::string, std::vector<std::string>> runs;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    if (f.path().filename().string().rfind("argv.", 0) != 0) continue;
+    std::vector<std::string> argv;
+    std::stringstream in(ReadText(f.path()));
+    for (std::string word; std::getline(in, word, '\0');) argv.push_back(word);
+    runs.emplace(fs::path(argv.at(0)).filename().string(), argv);
+  }
+  return runs;
+}
+
+TEST(Deployment, HostileNamesAndPathsAreQuotedAndRunOnlyTheNamedPrograms) {
+  // Every path and argument carries shell and systemd syntax; the launch script runs stubs in
+  // a scratch directory that record their argv, and nothing else may run (no canary file).
+  const fs::path dir = TestDir("deploy_hostile");
+  const std::string canary = (dir / "canary").string();
+  // bin_dir: all but quotes and backslashes, which systemd refuses in a program's path.
+  const std::string shell = " sp ace $(touch " + canary + ") `touch " + canary + "` ; touch " +
+                            canary + " & %h %% $HOME ${HOME} * ~ # ";
+  const std::string hostile = shell + "'q\"d \\";
+  const fs::path bin = dir / ("bin," + shell);
+  const fs::path install = dir / ("opt" + hostile);
+  fs::create_directories(bin);
+  fs::create_directories(install / "base");
+  for (const char* program :
+       {"swarm-coordinator", "swarm-simworld", "swarm-recorder", "swarm-agent"}) {
+    const fs::path stub = bin / program;
+    std::ofstream(stub) << "#!/bin/bash\nprintf '%s\\0' \"$0\" \"$@\" > \"argv.$$\"\n";
+    fs::permissions(stub, fs::perms::owner_all);
+  }
+  const std::vector<std::string> extra = {
+      hostile, ";", "$(touch " + canary + ")", "\\", "100%", "'", "\"", "--log-level"};
+  std::string args;
+  for (const std::string& a : extra) args += (args.empty() ? "" : ", ") + YamlQuote(a);
+  const std::string yaml =
+      "name: lab\nscenario: experiment2.yaml\ndomain: 7\nbin_dir: " + YamlQuote(bin.string()) +
+      "\ninstall_dir: " + YamlQuote(install.string()) +
+      "\nhosts:\n  - name: base\n    address: 10.0.0.1\n    interface: wlan0\n    run:\n"
+      "      - {process: coordinator}\n      - {process: simworld}\n"
+      "      - {process: recorder, out: " +
+      YamlQuote("run" + hostile) + "}\n      - {process: agent, id: 1, args: [" + args +
+      "]}\n      - {process: agent, id: 2}\n      - {process: agent, id: 3}\n"
+      "      - {process: agent, id: 4}\n";
+  // The deployment file's own name goes into comments of every emitted file (a relative canary:
+  // a file name has no '/').
+  const fs::path file = dir / "lab\n$(touch canary) -->.yaml";
+  fs::copy_file(Write(dir, yaml), file);
+  const Deployment d = LoadDeploymentFile(file);
+  EmitAll(d, dir / "out");
+  const fs::path host = dir / "out" / "base";
+
+  const std::string launch = (host / "launch.sh").string();
+  EXPECT_EQ(RunCommand("bash -n " + launch).exit_code, 0);
+  EXPECT_NE(ReadText(host / "cyclonedds.xml").find("lab___touch canary_ -__.yaml"),
+            std::string::npos);
+  testing::Child run("launch", {"/bin/bash", launch}, dir / "launch.log");
+  ASSERT_EQ(testing::WaitExit(run, 30s), 0) << ReadText(dir / "launch.log");
+  for (const fs::path& c : {fs::path(canary), host / "canary", fs::current_path() / "canary"}) {
+    EXPECT_FALSE(fs::exists(c)) << "the launch script ran a command of a hostile value: " << c;
+  }
+
+  const std::vector<std::string> common = {"--domain", "7", "--scenario-wait", "120"};
+  auto expect_agent1 = common;
+  expect_agent1.insert(expect_agent1.end(), {"--id", "1"});
+  expect_agent1.insert(expect_agent1.end(), extra.begin(), extra.end());
+  auto expect_recorder = common;
+  expect_recorder.insert(expect_recorder.end(), {"--out", host.string() + "/run" + hostile});
+  const auto runs = StubRuns(host);
+  ASSERT_EQ(runs.size(), 7u) << ReadText(dir / "launch.log");  // nothing else, each once
+  EXPECT_EQ(runs.count("swarm-agent"), 4u);
+  for (const auto& [program, argv] : runs) {
+    EXPECT_EQ(argv[0], (bin / program).string());
+    if (program == "swarm-recorder") {
+      EXPECT_EQ(std::vector<std::string>(argv.begin() + 1, argv.end()), expect_recorder);
+    }
+    if (program == "swarm-agent" && argv[6] == "1") {
+      EXPECT_EQ(std::vector<std::string>(argv.begin() + 1, argv.end()), expect_agent1);
+    }
+  }
+
+  // The units: systemd-analyze accepts them (and finds the program under the hostile bin_dir),
+  // and systemd's quoting rules read back the same words, rooted at install_dir/base.
+  const std::string agent1 = ReadText(host / "systemd" / "swarm-lab-agent-1.service");
+  for (const auto& unit : fs::directory_iterator(host / "systemd")) {
+    const auto verify = RunCommand("systemd-analyze verify '" + unit.path().string() + "'");
+    EXPECT_EQ(verify.exit_code, 0) << unit.path() << ": " << verify.output;
+  }
+  std::vector<std::string> exec = {(bin / "swarm-agent").string()};
+  exec.insert(exec.end(), expect_agent1.begin(), expect_agent1.end());
+  EXPECT_EQ(UnitWords(UnitValue(agent1, "ExecStart"), true), exec) << agent1;
+  EXPECT_EQ(UnitWords(UnitValue(agent1, "Environment"), false),
+            std::vector<std::string>{"CYCLONEDDS_URI=file://" + (install / "base").string() +
+                                     "/cyclonedds.xml"});
+  // And bash reads the launch line as those words, with $bin and $here as the script sets them.
+  const std::string script = ReadText(host / "launch.sh");
+  const auto line = script.find("\nstart agent-1 ");
+  ASSERT_NE(line, std::string::npos) << script;
+  const auto words =
+      ShellWords(std::string_view(script).substr(line + 7, script.find('\n', line + 1) - line - 7),
+                 {{"bin", bin.string()}, {"here", host.string()}});
+  ASSERT_TRUE(words.has_value()) << script;
+  exec.insert(exec.begin(), "agent-1");
+  EXPECT_EQ(*words, exec);
+  std::string workdir = UnitValue(agent1, "WorkingDirectory");
+  for (auto at = workdir.find("%%"); at != std::string::npos; at = workdir.find("%%", at + 1)) {
+    workdir.erase(at, 1);
+  }
+  EXPECT_EQ(workdir, (install / "base").string());
+  const std::string recorder = ReadText(host / "systemd" / "swarm-lab-recorder.service");
+  EXPECT_EQ(UnitWords(UnitValue(recorder, "ExecStart"), true).value().back(),
+            (install / "base").string() + "/run" + hostile);
+  EXPECT_FALSE(fs::exists(canary));
 }
 
 /// A deployment of experiment 2 (`duration_s`) with every process on one host (lo,

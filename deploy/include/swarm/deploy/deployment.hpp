@@ -3,16 +3,18 @@
 /// other over DDS. `swarm deploy FILE --emit DIR` turns it into per-host files (emit.hpp).
 ///
 /// ```yaml
-/// name: lab                        # [a-z0-9_-]+: names units (swarm-lab-*.service) and dirs
+/// name: lab                        # [a-z0-9_-]{1,64}: names units (swarm-lab-*.service)
 /// scenario: experiment2.yaml       # relative to this file; copied to the world's host
 /// domain: 0                        # DDS domain id of the run (0-232)
 /// lease: 1.0                       # s, participant lease: a lost host is noticed within it
 /// spdp_interval: 0.5               # s, participant announcements (rediscovery after a loss)
 /// bin_dir: /usr/local/bin          # where the swarm-* programs are on every host
 /// install_dir: /opt/swarm          # systemd units expect DIR/<host> copied to install_dir/<host>
-/// start_wait: 120                  # s the world waits for its readers, consumers for the scenario
+///                                  # (no ',': it becomes part of CYCLONEDDS_URI)
+/// start_wait: 120                  # s the world waits for its readers, consumers for the
+///                                  # scenario, 1..3600
 /// hosts:
-///   - name: base
+///   - name: base                   # [A-Za-z0-9_-]{1,63}
 ///     address: 192.168.1.10        # IPv4 address of `interface` on that host (unicast peer)
 ///     interface: wlan0             # the only interface Cyclone DDS uses there
 ///     run:
@@ -22,8 +24,8 @@
 ///   - name: robot1
 ///     address: 192.168.1.11
 ///     interface: wlan0
-///     xmit_loss_permille: 0        # optional fault injection (Cyclone
-///     Internal/Test/XmitLossiness) run:
+///     xmit_loss_permille: 0        # optional fault injection (Internal/Test/XmitLossiness)
+///     run:
 ///       - {process: agent, id: 1}
 ///       - {process: driver, id: 1, config: create2.yaml}
 ///       # any process also takes `args: [--log-level, debug]`, appended to its command line
@@ -33,6 +35,10 @@
 /// (default 100, a standby runs lower); one agent per robot the scenario does not script and
 /// none for others; at most one driver per robot, only for robots with an agent; host names and
 /// addresses unique; config files exist (paths relative to the deployment file).
+/// Paths and arguments that end up in launch.sh and the units (bin_dir, install_dir, out, args)
+/// may hold any character those can quote (spaces, quotes, $, `, ;, %, \): emit.cpp quotes
+/// them for bash and for systemd; refused are control characters (a newline), invalid UTF-8
+/// and more than kMaxWordBytes.
 
 #include <filesystem>
 #include <optional>
@@ -45,6 +51,13 @@
 namespace swarm::deploy {
 
 using config::ConfigError;
+
+/// start_wait bounds, s: processes on slower hosts need a moment to start; beyond an hour a
+/// host that never comes up keeps the others waiting instead of failing.
+inline constexpr double kMinStartWaitS = 1.0;
+inline constexpr double kMaxStartWaitS = 3600.0;
+/// Longest path or argument, bytes: PATH_MAX (4096) less room for the file names under it.
+inline constexpr std::size_t kMaxWordBytes = 3840;
 
 /// One process on a host.
 struct ProcessSpec {
