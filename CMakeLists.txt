@@ -12,6 +12,9 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 option(SWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# scripts/fuzz.sh sets it, with clang-14 and the sanitizer flags: fuzz/ then builds libFuzzer
+# programs instead of the corpus replay tests.
+option(SWARM_FUZZ "Build the fuzz harnesses as libFuzzer programs (clang)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
@@ -43,6 +46,9 @@ install(TARGETS swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorde
 if(SWARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SWARM_BUILD_TESTS OR SWARM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(SWARM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -10,6 +10,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib jq python3-yaml
   iproute2 systemd  # multi-host tests: ip netns/veth/tc; systemd-analyze checks emitted units
+  clang-14 libfuzzer-14-dev  # scripts/fuzz.sh (libFuzzer, ASan, UBSan), scripts/sanitize.sh
 )
 
 missing=()
