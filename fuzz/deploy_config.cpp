@@ -1,6 +1,6 @@
 // Deployment files (deploy/src/deployment.cpp, through config::Reader), in a directory with a
 // scenario and the example driver and bridge configs. Properties: a refusal is a ConfigError
-// naming the file (or a ScenarioError for a `scenario:` that is none); what is accepted has
+// naming the file it is about (the deployment or its scenario); what is accepted has
 // the documented shape (names, absolute normalised paths, bounds) and emits launch scripts and
 // units that run only the programs they name (emitted.hpp).
 #include <regex>

@@ -11,7 +11,6 @@
 
 #include "check.hpp"
 #include "swarm/deploy/deployment.hpp"
-#include "swarm/scenario/load.hpp"
 
 namespace swarm::fuzz {
 
@@ -35,7 +34,8 @@ inline const std::filesystem::path& DeployDir() {
 }
 
 /// Loads `yaml` as the deployment file `file_name` in DeployDir(), then calls check(deployment)
-/// when it is accepted. A refusal must name the file.
+/// when it is accepted. A refusal must name a file: the deployment, or one it names (its
+/// scenario).
 template <class Check>
 void LoadDeployment(const std::string& yaml, const std::string& file_name, Check&& check) {
   const std::filesystem::path file = DeployDir() / file_name;
@@ -43,9 +43,8 @@ void LoadDeployment(const std::string& yaml, const std::string& file_name, Check
   try {
     check(deploy::LoadDeploymentFile(file));
   } catch (const deploy::ConfigError& e) {
-    FUZZ_CHECK(std::string(e.what()).rfind(file.string(), 0) == 0, "the message names the file");
-  } catch (const ScenarioError& e) {  // `scenario:` names a file that is no scenario
-    FUZZ_CHECK(!e.file().empty(), "the message names the scenario file");
+    FUZZ_CHECK(!e.file().empty() && std::string(e.what()).rfind(e.file(), 0) == 0,
+               "the message starts with the file it is about");
   }
   std::filesystem::remove(file);
 }

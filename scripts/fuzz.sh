@@ -19,10 +19,10 @@ elif [[ ${1:-} =~ ^[0-9]+$ ]]; then
   seconds=$1
   shift
 fi
-all=(vrpn_stream create_oi wire_pose_frame wire_connectivity wire_command driver_config
-     mocap_config deploy_config deploy_emit)
 harnesses=("$@")
-((${#harnesses[@]})) || harnesses=("${all[@]}")
+if ((${#harnesses[@]} == 0)); then  # every harness: one seed corpus each
+  for d in fuzz/corpus/*/; do harnesses+=("$(basename "$d")"); done
+fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache

@@ -3,7 +3,6 @@
 #include <arpa/inet.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <map>
 #include <regex>
 #include <set>
@@ -16,30 +15,6 @@ namespace {
 namespace fs = std::filesystem;
 using Kind = ProcessSpec::Kind;
 
-/// True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past
-/// U+10FFFF).
-bool IsUtf8(const std::string& s) {
-  for (std::size_t i = 0; i < s.size();) {
-    const auto b = static_cast<unsigned char>(s[i]);
-    const int extra = b < 0x80           ? 0
-                      : (b >> 5) == 0x6  ? 1
-                      : (b >> 4) == 0xE  ? 2
-                      : (b >> 3) == 0x1E ? 3
-                                         : -1;
-    if (extra < 0 || i + extra >= s.size()) return false;
-    std::uint32_t cp = extra == 0 ? b : b & (0x3F >> extra);
-    for (int k = 1; k <= extra; ++k) {
-      const auto c = static_cast<unsigned char>(s[i + k]);
-      if ((c >> 6) != 0x2) return false;
-      cp = cp << 6 | (c & 0x3F);
-    }
-    static constexpr std::uint32_t kMinOf[] = {0, 0x80, 0x800, 0x10000};
-    if (cp < kMinOf[extra] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
-    i += extra + 1;
-  }
-  return true;
-}
-
 const std::map<std::string, Kind> kKinds = {
     {"coordinator", Kind::kCoordinator}, {"simworld", Kind::kSimworld}, {"mocap", Kind::kMocap},
     {"recorder", Kind::kRecorder},       {"agent", Kind::kAgent},       {"driver", Kind::kDriver}};
@@ -51,8 +26,8 @@ class Parser {
 
   Deployment Parse() {
     reader_.Fields(root_, "",
-                 {"name", "scenario", "domain", "lease", "spdp_interval", "bin_dir", "install_dir",
-                  "start_wait", "hosts"});
+                   {"name", "scenario", "domain", "lease", "spdp_interval", "bin_dir",
+                    "install_dir", "start_wait", "hosts"});
     Deployment d;
     d.source = file_;
     const YAML::Node name = reader_.Required(root_, "name", "name");
@@ -110,7 +85,8 @@ class Parser {
   }
 
   /// A string that goes into launch scripts and units, where it is quoted (emit.cpp): refused
-  /// only when no quoting carries it (control characters, invalid UTF-8) or it is too long.
+  /// only when no quoting carries it (control characters; the Reader refuses invalid UTF-8 in
+  /// the whole file) or it is too long.
   std::string Word(const YAML::Node& node, const std::string& field) const {
     const std::string s = reader_.String(node, field);
     if (s.size() > kMaxWordBytes) {
@@ -127,7 +103,6 @@ class Parser {
                        std::to_string(static_cast<unsigned char>(*control)) +
                        "), which launch scripts and systemd units cannot carry");
     }
-    if (!IsUtf8(s)) reader_.Fail(node, field, config::Render(node), "is not valid UTF-8");
     return s;
   }
 

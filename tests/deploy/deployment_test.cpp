@@ -84,7 +84,8 @@ TEST(Deployment, BadFilesNameFileLineFieldAndValue) {
     return y.replace(at, from.size(), to);
   };
   const std::vector<BadCase> cases = {
-      {"unknown field", "colour: red\n" + lab, R"(:1:1: colour = red: unknown field \(known: name, )"},
+      {"unknown field", "colour: red\n" + lab,
+       R"(:1:1: colour = red: unknown field \(known: name, )"},
       {"bad name", replace("name: lab", "name: Lab!"), R"(:1:\d+: name = Lab!: must match)"},
       {"missing scenario", replace("scenario: experiment2.yaml\n", ""), R"(scenario: is required)"},
       {"no such scenario", replace("experiment2.yaml", "nope.yaml"),
@@ -127,9 +128,9 @@ TEST(Deployment, BadFilesNameFileLineFieldAndValue) {
        R"(:4:\d+: bin_dir = /opt/a b: contains a control character \(code 10\))"},
       {"comma in install_dir", LabYaml("install_dir: /opt/a,b\n"),
        R"(install_dir = /opt/a,b: must not contain ',')"},
-      {"invalid UTF-8 in args",
+      {"invalid UTF-8 in args",  // the Reader checks the whole file
        replace("{process: coordinator}", "{process: coordinator, args: [a\xC3(]}"),
-       R"(hosts\[0\].run\[0\].args\[0\] = a.\(: is not valid UTF-8)"},
+       R"(:10:40: is not valid UTF-8)"},
       {"overlong out", replace("out: run", "out: " + std::string(4000, 'x')),
        R"(hosts\[0\].run\[2\].out = x+\.\.\.: is 4000 bytes long; at most 3840)"},
       {"start_wait", LabYaml("start_wait: 1e9\n"), R"(start_wait = 1e9: must be from 1 to 3600)"},
@@ -332,7 +333,7 @@ TEST(Deployment, HostileNamesAndPathsAreQuotedAndRunOnlyTheNamedPrograms) {
 
   const std::string launch = (host / "launch.sh").string();
   EXPECT_EQ(RunCommand("bash -n " + launch).exit_code, 0);
-  EXPECT_NE(ReadText(host / "cyclonedds.xml").find("lab___touch canary_ -__.yaml"),
+  EXPECT_NE(ReadText(host / "cyclonedds.xml").find("lab__(touch canary) -__.yaml"),
             std::string::npos);
   testing::Child run("launch", {"/bin/bash", launch}, dir / "launch.log");
   ASSERT_EQ(testing::WaitExit(run, 30s), 0) << ReadText(dir / "launch.log");
