@@ -27,6 +27,9 @@ fi
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache
                                           -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+mkdir -p build-fuzz
+exec 9>build-fuzz/.build.lock
+flock 9  # two fuzz.sh side by side: one builds, the other waits for it
 flags="-O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined"
 flags+=" -fno-sanitize-recover=undefined"
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
@@ -35,6 +38,7 @@ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DSWARM_FUZZ=ON -DSWARM_BUILD_TESTS=OFF -DSWARM_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j"${SWARM_JOBS:-$(nproc)}" --target "${harnesses[@]/#/fuzz_}"
+flock -u 9
 $build_only && exit 0
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
