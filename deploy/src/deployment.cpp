@@ -184,8 +184,9 @@ class Parser {
     if (has_config) p.config = File(node["config"], field + ".config");
     if (node["out"]) p.out = Word(node["out"], field + ".out");
     if (p.kind == Kind::kRecorder && p.out.empty()) p.out = "run";
-    if (node["strength"])
+    if (node["strength"]) {
       p.strength = reader_.IntInRange(node["strength"], field + ".strength", 1, 1 << 30);
+    }
     if (node["args"]) {
       const YAML::Node args = reader_.Sequence(node["args"], field + ".args");
       for (std::size_t i = 0; i < args.size(); ++i) {

@@ -15,6 +15,10 @@
 ///   scenario.yaml   on the world's host only (the world publishes it; the others receive it on
 ///                   the latched swarm/scenario topic), and each process's config file.
 ///   README.txt      what runs here and how to start it.
+/// Paths and arguments are quoted where they land: single quotes in launch.sh, systemd's own
+/// quoting in the units (double quotes, '\\' and '"' escaped, '%' and in arguments '$'
+/// doubled); comments carry only inert characters. So an emitted script or unit runs exactly
+/// the programs it names with exactly the deployment's words (tests/deploy, fuzz/deploy_*).
 
 #include <filesystem>
 #include <map>
