@@ -79,7 +79,7 @@ class Parser {
     const fs::path p = reader_.String(node, field);
     const fs::path full = p.is_absolute() ? p : file_.parent_path() / p;
     if (!fs::is_regular_file(full)) {
-      reader_.Fail(node, field, p.string(), "no such file (" + full.string() + ")");
+      reader_.Fail(node, field, config::Render(node), "no such file (" + full.string() + ")");
     }
     return fs::weakly_canonical(full);
   }

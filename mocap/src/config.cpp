@@ -62,7 +62,7 @@ Axis ParseAxis(const Reader& r, const YAML::Node& node, const std::string& field
       {"x", {0, 1}},  {"y", {1, 1}},   {"z", {2, 1}},   {"+x", {0, 1}}, {"+y", {1, 1}},
       {"+z", {2, 1}}, {"-x", {0, -1}}, {"-y", {1, -1}}, {"-z", {2, -1}}};
   const auto it = kAxes.find(s);
-  if (it == kAxes.end()) r.Fail(node, field, s, "must be one of x, y, z, -x, -y, -z");
+  if (it == kAxes.end()) r.Fail(node, field, Render(node), "must be one of x, y, z, -x, -y, -z");
   return it->second;
 }
 
@@ -90,7 +90,7 @@ TrackerConfig ParseTracker(const Reader& r, const YAML::Node& node, const std::s
   t.address = r.String(address, field + ".address");
   const auto at = t.address.find('@');
   if (at == std::string::npos || at == 0 || at + 1 == t.address.size()) {
-    r.Fail(address, field + ".address", t.address, "must be NAME@HOST[:PORT]");
+    r.Fail(address, field + ".address", Render(address), "must be NAME@HOST[:PORT]");
   }
   t.name = t.address.substr(0, at);
   std::string rest = t.address.substr(at + 1);
@@ -100,12 +100,12 @@ TrackerConfig ParseTracker(const Reader& r, const YAML::Node& node, const std::s
     int p = -1;
     const auto [ptr, ec] = std::from_chars(port.data(), port.data() + port.size(), p);
     if (ec != std::errc() || ptr != port.data() + port.size() || p < 1 || p > 65535) {
-      r.Fail(address, field + ".address", t.address, "port must be a number from 1 to 65535");
+      r.Fail(address, field + ".address", Render(address), "port must be a number from 1 to 65535");
     }
     t.port = p;
     rest = rest.substr(0, colon);
   }
-  if (rest.empty()) r.Fail(address, field + ".address", t.address, "has no host");
+  if (rest.empty()) r.Fail(address, field + ".address", Render(address), "has no host");
   t.host = rest;
   std::set<int> sensors;
   ForEachBody(r, node, field, "sensor",
@@ -133,7 +133,7 @@ Ros2Config ParseRos2(const Reader& r, const YAML::Node& node, const std::string&
     } else if (s == "reliable") {
       c.reliability = Ros2Reliability::kReliable;
     } else {
-      r.Fail(rel, field + ".reliability", s, "must be best_effort or reliable");
+      r.Fail(rel, field + ".reliability", Render(rel), "must be best_effort or reliable");
     }
   }
   std::map<std::string, std::string> topics;  // DDS topic -> field that lists it
@@ -196,8 +196,8 @@ FrameMapping ParseFrame(const Reader& r, const YAML::Node& frame) {
 BridgeConfig Parse(const YAML::Node& root, const Reader& r) {
   BridgeConfig c;
   r.Fields(root, "",
-         {"trackers", "ros2", "frame", "stale_after", "rate", "quaternion_tolerance",
-          "reconnect_max"});
+           {"trackers", "ros2", "frame", "stale_after", "rate", "quaternion_tolerance",
+            "reconnect_max"});
   if (!root["trackers"] && !root["ros2"]) {
     r.Fail(root, "trackers", "", "is required, or ros2 (at least one pose source)");
   }
@@ -216,7 +216,8 @@ BridgeConfig Parse(const YAML::Node& root, const Reader& r) {
       TrackerConfig t = ParseTracker(r, trackers[i], f);
       const std::string key = t.name + "@" + t.host + ":" + std::to_string(t.port);
       if (!addresses.insert(key).second) {
-        r.Fail(trackers[i]["address"], f + ".address", t.address, "is listed twice");
+        r.Fail(trackers[i]["address"], f + ".address", Render(trackers[i]["address"]),
+               "is listed twice");
       }
       for (std::size_t k = 0; k < t.bodies.size(); ++k) {
         claim(t.bodies[k].robot, trackers[i]["bodies"][k]["robot"],

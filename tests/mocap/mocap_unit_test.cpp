@@ -282,6 +282,23 @@ TEST(BridgeConfig, ErrorsNameFileLineFieldAndValue) {
   ExpectError("", "bad.yaml: is empty");
 }
 
+TEST(BridgeConfig, ValuesInMessagesAreOneShortLine) {
+  // A 70 000-character or multi-line value is shown cut to one line (config::Render).
+  for (const std::string& yaml :
+       {"trackers: [{address: \"A@" + std::string(70000, 'h') + ":99999\", bodies: []}]\n",
+        std::string("trackers: [{address: \"A@h\", bodies: [{sensor: 0, robot: 0}]}]\n"
+                    "frame: {x_axis: \"x\\ny\"}\n")}) {
+    try {
+      LoadBridgeConfigText(yaml, "bad.yaml");
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_LT(what.size(), 300u) << what.substr(0, 300);
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
 TEST(BridgeConfig, Ros2SectionAlongsideTrackersOrAlone) {
   const auto c = LoadBridgeConfigText(
       "trackers: [{address: A@h, bodies: [{sensor: 0, robot: 3}]}]\n"
