@@ -26,14 +26,15 @@ class Parser {
 
   Deployment Parse() {
     reader_.Fields(root_, "",
-                 {"name", "scenario", "domain", "lease", "spdp_interval", "bin_dir", "install_dir",
-                  "start_wait", "hosts"});
+                   {"name", "scenario", "domain", "lease", "spdp_interval", "bin_dir",
+                    "install_dir", "start_wait", "hosts"});
     Deployment d;
     d.source = file_;
     const YAML::Node name = reader_.Required(root_, "name", "name");
     d.name = reader_.String(name, "name");
-    if (!std::regex_match(d.name, std::regex("[a-z0-9_-]+"))) {
-      reader_.Fail(name, "name", d.name, "must match [a-z0-9_-]+ (it names files and units)");
+    if (!std::regex_match(d.name, std::regex("[a-z0-9_-]{1,64}"))) {
+      reader_.Fail(name, "name", config::Render(name),
+                   "must match [a-z0-9_-]{1,64} (it names files and systemd units)");
     }
     const YAML::Node scenario = reader_.Required(root_, "scenario", "scenario");
     d.scenario_file = File(scenario, "scenario");
@@ -43,9 +44,20 @@ class Parser {
     if (root_["spdp_interval"]) {
       d.spdp_interval_s = reader_.InRange(root_["spdp_interval"], "spdp_interval", 0.05, 30.0);
     }
-    if (root_["bin_dir"]) d.bin_dir = AbsoluteDir(root_["bin_dir"], "bin_dir");
-    if (root_["install_dir"]) d.install_dir = AbsoluteDir(root_["install_dir"], "install_dir");
-    if (root_["start_wait"]) d.start_wait_s = reader_.Positive(root_["start_wait"], "start_wait");
+    if (const YAML::Node bin = root_["bin_dir"]) {
+      d.bin_dir = AbsoluteDir(bin, "bin_dir", false);
+      if (d.bin_dir.find_first_of("\"'\\") != std::string::npos) {
+        reader_.Fail(bin, "bin_dir", config::Render(bin),
+                     "must not contain quotes or '\\': systemd refuses such a program path");
+      }
+    }
+    if (root_["install_dir"]) {
+      d.install_dir = AbsoluteDir(root_["install_dir"], "install_dir", true);
+    }
+    if (root_["start_wait"]) {
+      d.start_wait_s =
+          reader_.InRange(root_["start_wait"], "start_wait", kMinStartWaitS, kMaxStartWaitS);
+    }
     const YAML::Node hosts = reader_.Sequence(reader_.Required(root_, "hosts", "hosts"), "hosts");
     std::set<std::string> names, addresses;
     for (std::size_t i = 0; i < hosts.size(); ++i) {
@@ -67,15 +79,48 @@ class Parser {
     const fs::path p = reader_.String(node, field);
     const fs::path full = p.is_absolute() ? p : file_.parent_path() / p;
     if (!fs::is_regular_file(full)) {
-      reader_.Fail(node, field, p.string(), "no such file (" + full.string() + ")");
+      reader_.Fail(node, field, config::Render(node), "no such file (" + full.string() + ")");
     }
     return fs::weakly_canonical(full);
   }
 
-  std::string AbsoluteDir(const YAML::Node& node, const std::string& field) const {
+  /// A string that goes into launch scripts and units, where it is quoted (emit.cpp): refused
+  /// only when no quoting carries it (control characters; the Reader refuses invalid UTF-8 in
+  /// the whole file) or it is too long.
+  std::string Word(const YAML::Node& node, const std::string& field) const {
     const std::string s = reader_.String(node, field);
-    if (s.front() != '/') reader_.Fail(node, field, s, "must be an absolute path on the hosts");
+    if (s.size() > kMaxWordBytes) {
+      reader_.Fail(node, field, config::Render(node),
+                   "is " + std::to_string(s.size()) + " bytes long; at most " +
+                       std::to_string(kMaxWordBytes) + " (PATH_MAX, with room for file names)");
+    }
+    const auto control = std::find_if(s.begin(), s.end(), [](char c) {
+      return static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+    });
+    if (control != s.end()) {
+      reader_.Fail(node, field, config::Render(node),
+                   "contains a control character (code " +
+                       std::to_string(static_cast<unsigned char>(*control)) +
+                       "), which launch scripts and systemd units cannot carry");
+    }
     return s;
+  }
+
+  /// An absolute directory on the hosts, lexically normalised, without a trailing '/'.
+  /// `in_uri`: it becomes part of CYCLONEDDS_URI, whose file list is comma-separated.
+  std::string AbsoluteDir(const YAML::Node& node, const std::string& field, bool in_uri) const {
+    const std::string s = Word(node, field);
+    if (s.front() != '/') {
+      reader_.Fail(node, field, config::Render(node), "must be an absolute path on the hosts");
+    }
+    if (in_uri && s.find(',') != std::string::npos) {
+      reader_.Fail(
+          node, field, config::Render(node),
+          "must not contain ',': CYCLONEDDS_URI separates configuration files with commas");
+    }
+    std::string normal = fs::path(s).lexically_normal().string();
+    while (normal.size() > 1 && normal.back() == '/') normal.pop_back();
+    return normal;
   }
 
   HostSpec Host(const YAML::Node& node, const std::string& field) const {
@@ -83,19 +128,22 @@ class Parser {
     HostSpec h;
     const YAML::Node name = reader_.Required(node, "name", field + ".name");
     h.name = reader_.String(name, field + ".name");
-    if (!std::regex_match(h.name, std::regex("[A-Za-z0-9_-]+"))) {
-      reader_.Fail(name, field + ".name", h.name, "must match [A-Za-z0-9_-]+");
+    if (!std::regex_match(h.name, std::regex("[A-Za-z0-9_-]{1,63}"))) {
+      reader_.Fail(name, field + ".name", config::Render(name),
+                   "must match [A-Za-z0-9_-]{1,63} (a host name label; it names directories)");
     }
     const YAML::Node address = reader_.Required(node, "address", field + ".address");
     h.address = reader_.String(address, field + ".address");
     in_addr parsed{};
     if (inet_pton(AF_INET, h.address.c_str(), &parsed) != 1) {
-      reader_.Fail(address, field + ".address", h.address, "must be a dotted IPv4 address");
+      reader_.Fail(address, field + ".address", config::Render(address),
+                   "must be a dotted IPv4 address");
     }
     const YAML::Node iface = reader_.Required(node, "interface", field + ".interface");
     h.interface = reader_.String(iface, field + ".interface");
     if (!std::regex_match(h.interface, std::regex("[A-Za-z0-9_.:-]{1,15}"))) {
-      reader_.Fail(iface, field + ".interface", h.interface, "is not an interface name");
+      reader_.Fail(iface, field + ".interface", config::Render(iface),
+                   "is not an interface name ([A-Za-z0-9_.:-]{1,15})");
     }
     if (node["xmit_loss_permille"]) {
       h.xmit_loss_permille =
@@ -134,13 +182,15 @@ class Parser {
     allow("strength", p.kind == Kind::kCoordinator);
     if (has_id) p.id = reader_.Int(node["id"], field + ".id");
     if (has_config) p.config = File(node["config"], field + ".config");
-    if (node["out"]) p.out = reader_.String(node["out"], field + ".out");
+    if (node["out"]) p.out = Word(node["out"], field + ".out");
     if (p.kind == Kind::kRecorder && p.out.empty()) p.out = "run";
-    if (node["strength"]) p.strength = reader_.IntInRange(node["strength"], field + ".strength", 1, 1 << 30);
+    if (node["strength"]) {
+      p.strength = reader_.IntInRange(node["strength"], field + ".strength", 1, 1 << 30);
+    }
     if (node["args"]) {
       const YAML::Node args = reader_.Sequence(node["args"], field + ".args");
       for (std::size_t i = 0; i < args.size(); ++i) {
-        p.args.push_back(reader_.String(args[i], field + ".args[" + std::to_string(i) + "]"));
+        p.args.push_back(Word(args[i], field + ".args[" + std::to_string(i) + "]"));
       }
     }
     return p;

@@ -267,6 +267,42 @@ TEST(DriverOi, SessionOpensWithStartAndModeAndEndsStoppedInPassive) {
   EXPECT_EQ(oi::EndSession(), (std::array<std::uint8_t, 6>{145, 0, 0, 0, 0, 128}));
 }
 
+TEST(DriverOi, DecoderReadsBackWhatTheDriverSendsAndFlagsOtherBytes) {
+  using Op = oi::Received::Op;
+  using Kind = oi::Decoder::Step::Kind;
+  std::vector<std::uint8_t> bytes;
+  const auto add = [&](const auto& b) { bytes.insert(bytes.end(), b.begin(), b.end()); };
+  add(oi::StartSession(OiMode::kFull));
+  add(oi::DriveDirect({-500, 37}));
+  bytes.push_back(7);  // no opcode
+  add(oi::EndSession());
+  oi::Decoder decoder;
+  std::vector<oi::Received> got;
+  std::vector<std::uint8_t> unknown;
+  for (std::uint8_t b : bytes) {
+    const auto step = decoder.Feed(b);
+    if (step.kind == Kind::kCommand) got.push_back(step.command);
+    if (step.kind == Kind::kUnknownOpcode) unknown.push_back(step.byte);
+  }
+  EXPECT_FALSE(decoder.InCommand());
+  ASSERT_EQ(got.size(), 5u);
+  EXPECT_EQ(got[0].op, Op::kStart);
+  EXPECT_EQ(got[1].op, Op::kFull);
+  EXPECT_EQ(got[2].op, Op::kDriveDirect);
+  EXPECT_EQ(got[2].wheels, (oi::WheelSpeeds{-500, 37}));
+  EXPECT_EQ(got[3].wheels, (oi::WheelSpeeds{0, 0}));
+  EXPECT_EQ(got[4].op, Op::kStart);
+  EXPECT_EQ(unknown, std::vector<std::uint8_t>{7});
+  // Inside a Drive Direct every byte is data, opcodes' values included.
+  EXPECT_EQ(decoder.Feed(oi::kDriveDirect).kind, Kind::kNeedMore);
+  for (std::uint8_t b : {oi::kStart, oi::kSafe, oi::kFull}) {
+    EXPECT_EQ(decoder.Feed(b).kind, Kind::kNeedMore);
+  }
+  const auto last = decoder.Feed(oi::kDriveDirect);
+  ASSERT_EQ(last.kind, Kind::kCommand);
+  EXPECT_EQ(last.command.wheels, (oi::WheelSpeeds{-32637, -31599}));  // 0x8083, 0x8491
+}
+
 TEST(DriverTwist, UnicycleIsLinearXAndAngularZ) {
   const auto t = TwistFor(RobotModel::kUnicycle, Unicycle(0.3, -0.4), 1.0);
   EXPECT_EQ(t.linear.x, 0.3);
@@ -363,19 +399,42 @@ TEST(DriverConfig, ErrorsNameFileLineColumnFieldAndValue) {
        "d.yaml:5:9: create_oi.mode = turbo: must be one of safe, full"},
       {oi + "  baud: 115200\n", "d.yaml:3:3: create_oi.wheelbase: is required"},
       {oi + "  baud: 115200\n  wheelbase: -0.2\n",
-       "d.yaml:5:14: create_oi.wheelbase = -0.2: must be > 0"},
+       "d.yaml:5:14: create_oi.wheelbase = -0.2: must be from 0.05 to 1"},
+      {oi + "  baud: 115200\n  wheelbase: 235\n",
+       "d.yaml:5:14: create_oi.wheelbase = 235: must be from 0.05 to 1"},
       {oi + "  baud: 115200\n  wheelbase: 0.2\n  max_wheel_speed: 0.6\n",
        "d.yaml:6:20: create_oi.max_wheel_speed = 0.6: must be <= 0.5 m/s"},
       {oi + "  baud: 115200\n  wheelbase: 0.2\n  speed: 1\n",
        "d.yaml:6:3: create_oi.speed = 1: unknown field"},
-      {"kind: create_oi\ncommand_timeout: 0\n", "d.yaml:2:18: command_timeout = 0: must be > 0"},
+      {"kind: create_oi\ncommand_timeout: 0\n",
+       "d.yaml:2:18: command_timeout = 0: must be from 0.01 to 2"},
+      {"kind: create_oi\ncommand_timeout: 1e9\n",
+       "d.yaml:2:18: command_timeout = 1e9: must be from 0.01 to 2"},
+      {"kind: create_oi\npose_timeout: 5\n",
+       "d.yaml:2:15: pose_timeout = 5: must be from 0.01 to 1"},
       {"kind: create_oi\npose_timeout: soon\n",
        "d.yaml:2:15: pose_timeout = soon: must be a number"},
       {ros + "  topic: cmd_vel\n", "d.yaml:3:3: ros2_cmd_vel.namespace: is required"},
       {ros + "  namespace: /1robot\n",
-       "d.yaml:3:14: ros2_cmd_vel.namespace = /1robot: must be a ROS 2 namespace"},
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /1robot: must be a ROS 2 namespace (\"/\" for none), "
+       "but it has a token starting with a digit ('1robot')"},
+      {ros + "  namespace: /robot1/\n",
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /robot1/: must be a ROS 2 namespace (\"/\" for "
+       "none), "
+       "but it ends with '/'"},
+      {ros + "  namespace: /" + std::string(245, 'n') + "\n",
+       "d.yaml:3:14: ros2_cmd_vel.namespace = /nnnnn"},
       {ros + "  namespace: /robot1\n  topic: cmd vel\n",
-       "d.yaml:4:10: ros2_cmd_vel.topic = cmd vel: must be a ROS 2 topic name"},
+       "d.yaml:4:10: ros2_cmd_vel.topic = cmd vel: must be a ROS 2 topic name, but it contains ' ' "
+       "(allowed: A-Z, a-z, 0-9, '_', '/')"},
+      {ros + "  namespace: /robot1\n  topic: ~/cmd_vel\n",
+       "d.yaml:4:10: ros2_cmd_vel.topic = ~/cmd_vel: must be a ROS 2 topic name, but it uses the "
+       "substitution '~'"},
+      {ros + "  namespace: /robot1\n  topic: " + std::string(70000, 't') + "\n",
+       "d.yaml:4:10: ros2_cmd_vel.topic = ttttt"},
+      {ros + "  namespace: /" + std::string(240, 'n') + "\n",  // with the default topic cmd_vel
+       "d.yaml:3:3: ros2_cmd_vel.topic = cmd_vel: must be a ROS 2 topic name, but it is 249 "
+       "characters long with its namespace; ROS 2 allows 247"},
       {ros + "  namespace: /robot1\n  domain: 300\n",
        "d.yaml:4:11: ros2_cmd_vel.domain = 300: must be a DDS domain id from 0 to 232"},
       {"kind: [create_oi\n", "d.yaml:2:1: "},
@@ -391,6 +450,37 @@ TEST(DriverConfig, ErrorsNameFileLineColumnFieldAndValue) {
           << c.yaml;
     }
   }
+}
+
+TEST(DriverConfig, RosNamesAreBoundedByRos2sLengthLimits) {
+  // 247 characters for a fully qualified topic name, 245 for a namespace (rmw's limits).
+  const auto error = [](const std::string& ns, const std::string& topic) -> std::string {
+    try {
+      LoadDriverConfigText(
+          "kind: ros2_cmd_vel\nros2_cmd_vel: {namespace: " + ns + ", topic: " + topic + "}\n",
+          "d.yaml");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string ns = "/" + std::string(244, 'n');  // 245: the longest namespace
+  EXPECT_EQ(error(ns, "x"), "");                       // 247: the longest topic name
+  EXPECT_EQ(std::get<CmdVelConfig>(LoadDriverConfigText("kind: ros2_cmd_vel\nros2_cmd_vel: "
+                                                        "{namespace: " +
+                                                            ns + ", topic: x}\n",
+                                                        "d.yaml")
+                                       .robot)
+                .dds_topic.size(),
+            2u + 247u);
+  EXPECT_NE(error(ns, "xy").find("ros2_cmd_vel.topic = xy: must be a ROS 2 topic name, but it is "
+                                 "248 characters long with its namespace; ROS 2 allows 247"),
+            std::string::npos);
+  EXPECT_NE(error(ns + "n", "x").find("but it is 246 characters long; ROS 2 allows 245"),
+            std::string::npos);
+  EXPECT_NE(error("/", "/" + std::string(70000, 't'))
+                .find("but it is 70001 characters long; ROS 2 allows 247"),
+            std::string::npos);
 }
 
 TEST(DriverConfig, MissingFileIsNamed) {
