@@ -7,6 +7,7 @@ add_library(swarm_core
   src/controller.cpp
   src/kinematics.cpp
   src/scenario.cpp
+  src/step_scale.cpp
 )
 add_library(swarm::core ALIAS swarm_core)
 target_include_directories(swarm_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -72,18 +72,29 @@ Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& 
   return SingleIntegratorCommand(grad);
 }
 
-std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Command>& commands,
-                               SwarmState& state) {
-  assert(commands.size() == state.poses.size());
-  const int substeps = scenario.SubstepsPerTick();
-  const double dt = scenario.TickPeriod() / substeps;
+std::vector<Command> ActuatedCommands(const Scenario& scenario,
+                                      const std::vector<Command>& commands) {
   std::vector<Command> applied(commands.size());
   for (std::size_t k = 0; k < commands.size(); ++k) {
     applied[k] = ApplyActuatorLimits(commands[k], scenario.model, scenario.limits);
-    for (int s = 0; s < substeps; ++s) {
-      state.poses[k] = Integrate(state.poses[k], applied[k], scenario.model, dt);
-    }
   }
+  return applied;
+}
+
+void AdvanceSubstep(const Scenario& scenario, const std::vector<Command>& actuated,
+                    std::vector<Pose2>& poses) {
+  assert(actuated.size() == poses.size());
+  const double dt = scenario.TickPeriod() / scenario.SubstepsPerTick();
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    poses[k] = Integrate(poses[k], actuated[k], scenario.model, dt);
+  }
+}
+
+std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Command>& commands,
+                               SwarmState& state) {
+  assert(commands.size() == state.poses.size());
+  std::vector<Command> applied = ActuatedCommands(scenario, commands);
+  for (int s = 0; s < scenario.SubstepsPerTick(); ++s) AdvanceSubstep(scenario, applied, state.poses);
   ++state.tick;
   return applied;
 }

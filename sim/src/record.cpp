@@ -30,6 +30,24 @@ nlohmann::json Optional(const std::optional<T>& v) {
   return v ? Number(*v) : nlohmann::json(nullptr);
 }
 
+// Robot velocity in the world frame, m/s.
+Eigen::Vector2d WorldVelocity(const Command& c, const Pose2& pose, RobotModel model) {
+  if (model == RobotModel::kUnicycle) {
+    return c.v_mps * Eigen::Vector2d(std::cos(pose.theta_rad), std::sin(pose.theta_rad));
+  }
+  return {c.vx_mps, c.vy_mps};
+}
+
+// True when an applied command sits at an actuator limit (to rounding).
+bool AtLimit(const Command& c, RobotModel model, const ActuatorLimits& limits) {
+  constexpr double kTolerance = 1.0 - 1e-9;
+  if (model == RobotModel::kUnicycle) {
+    return std::abs(c.v_mps) >= kTolerance * limits.v_max_mps ||
+           std::abs(c.omega_radps) >= kTolerance * limits.omega_max_radps;
+  }
+  return std::hypot(c.vx_mps, c.vy_mps) >= kTolerance * limits.v_max_mps;
+}
+
 }  // namespace
 
 Diagnostics Diagnose(const Positions& positions, const BumpParams& bump) {
@@ -70,7 +88,10 @@ void CsvLogWriter::Close() {
   out_.close();
 }
 
-SummaryBuilder::SummaryBuilder(const Scenario& scenario) : scenario_(&scenario) {
+SummaryBuilder::SummaryBuilder(const Scenario& scenario)
+    : scenario_(&scenario),
+      tail_length_(std::max<std::size_t>(
+          2, static_cast<std::size_t>(std::ceil(0.1 * static_cast<double>(scenario.TickCount() + 1))))) {
   s_.min_lambda2 = kInf;
   s_.min_log_det_m = kInf;
   s_.min_pair_distance_m = kInf;
@@ -103,6 +124,36 @@ void SummaryBuilder::Add(const TickRecord& record) {
   if (record.min_pair_distance_m < scenario_->controller.avoidance.r_m) ++s_.collisions;
   if (!(record.lambda2 > 0.0) || !std::isfinite(record.log_det_m)) ++s_.disconnected_ticks;
   last_poses_ = record.poses;
+  AddStepAndTail(record);
+}
+
+void SummaryBuilder::AddStepAndTail(const TickRecord& record) {
+  const StepScale& step = record.step;
+  if (step.saturation < 1.0) ++s_.saturated_ticks;
+  s_.guard_shortenings += step.shortenings;
+  if (step.shortenings > 0) ++s_.guard_shortened_ticks;
+  if (!step.feasible) ++s_.guard_infeasible_ticks;
+  s_.min_step_factor = std::min(s_.min_step_factor, step.Factor());
+
+  const std::size_t n = record.poses.size();
+  const bool have_last = last_velocity_.size() == n;
+  last_velocity_.resize(n);
+  TailRow row{0.0, 0.0};
+  bool limited = false;
+  int controlled = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (scenario_->robots[k].script) continue;
+    const Eigen::Vector2d u = WorldVelocity(record.applied[k], record.poses[k], scenario_->model);
+    row.max_speed_mps = std::max(row.max_speed_mps, u.norm());
+    if (have_last) row.mean_change_mps += (u - last_velocity_[k]).norm();
+    limited |= AtLimit(record.applied[k], scenario_->model, scenario_->limits);
+    last_velocity_[k] = u;
+    ++controlled;
+  }
+  if (controlled > 0) row.mean_change_mps /= controlled;
+  if (limited) ++s_.limited_ticks;
+  tail_.push_back(row);
+  if (tail_.size() > tail_length_) tail_.pop_front();
 }
 
 Summary SummaryBuilder::Finish() const {
@@ -111,6 +162,13 @@ Summary SummaryBuilder::Finish() const {
   s.min_det_m = DetFromLog(s.min_log_det_m);
   s.final_det_m = DetFromLog(s.final_log_det_m);
   s.edges_broken = static_cast<int>(std::count(broken_.begin(), broken_.end(), true));
+  // The tail's first row compares with a tick before the tail: only the later ones count.
+  for (std::size_t t = 0; t < tail_.size(); ++t) {
+    s.tail_max_speed_mps = std::max(s.tail_max_speed_mps, tail_[t].max_speed_mps);
+    if (t > 0) s.chatter_mps += tail_[t].mean_change_mps;
+  }
+  if (tail_.size() > 1) s.chatter_mps /= static_cast<double>(tail_.size() - 1);
+  s.settled = s.tail_max_speed_mps < kSettledSpeedMps;
 
   std::vector<Eigen::Vector2d> goals;
   Eigen::Vector2d mean_pos = Eigen::Vector2d::Zero();
@@ -176,6 +234,17 @@ std::string SummaryJson(const Summary& s, const Scenario& scenario) {
   j["missing_ticks"] = s.missing_ticks;
   j["missing_tick_ranges"] = s.missing_tick_ranges;
   j["incomplete_rows"] = s.incomplete_rows;
+  j["saturation"] = scenario.saturation == SaturationMode::kCommon ? "common" : "per_robot";
+  j["guard"] = scenario.guard.enabled ? nlohmann::json{{"margin", scenario.guard.margin}} : nullptr;
+  j["saturated_ticks"] = s.saturated_ticks;
+  j["limited_ticks"] = s.limited_ticks;
+  j["guard_shortenings"] = s.guard_shortenings;
+  j["guard_shortened_ticks"] = s.guard_shortened_ticks;
+  j["guard_infeasible_ticks"] = s.guard_infeasible_ticks;
+  j["min_step_factor"] = s.min_step_factor;
+  j["chatter"] = Number(s.chatter_mps);
+  j["tail_max_speed"] = Number(s.tail_max_speed_mps);
+  j["settled"] = s.settled;
   return j.dump(2);
 }
 

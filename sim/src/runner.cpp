@@ -12,7 +12,12 @@ Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progr
   for (std::int64_t k = 0; k <= total; ++k) {
     const Positions x = PositionsOf(state.poses);
     const ConnectivityTerms terms = ComputeConnectivityTerms(x, scenario.controller);
-    for (int i = 0; i < n; ++i) commands[i] = RobotCommand(scenario, i, state.poses, x, terms);
+    // The coordinator's swarm-wide factor, then each agent's own command scaled by it.
+    const StepScale scale = ComputeStepScale(scenario, state.poses, terms);
+    for (int i = 0; i < n; ++i) {
+      commands[i] =
+          ScaleCommand(scenario, i, RobotCommand(scenario, i, state.poses, x, terms), scale.Factor());
+    }
 
     const Diagnostics diag = Diagnose(x, scenario.controller.bump);
     TickRecord record;
@@ -23,13 +28,12 @@ Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progr
     record.lambda2 = diag.lambda2;
     record.beta = terms.beta;
     record.min_pair_distance_m = diag.min_pair_distance_m;
+    record.step = scale;
 
     if (k < total) {
       record.applied = StepWorld(scenario, commands, state);
     } else {
-      for (const Command& c : commands) {
-        record.applied.push_back(ApplyActuatorLimits(c, scenario.model, scenario.limits));
-      }
+      record.applied = ActuatedCommands(scenario, commands);
     }
     summary.Add(record);
     if (sink) sink(record);

@@ -6,3 +6,4 @@ swarm_add_gtest(core_potentials_test SOURCES potentials_test.cpp LIBS swarm::cor
 swarm_add_gtest(core_controller_test SOURCES controller_test.cpp LIBS swarm::core LABELS quick)
 swarm_add_gtest(core_kinematics_test SOURCES kinematics_test.cpp LIBS swarm::core LABELS quick)
 swarm_add_gtest(core_scenario_test SOURCES scenario_test.cpp LIBS swarm::core LABELS quick)
+swarm_add_gtest(core_step_scale_test SOURCES step_scale_test.cpp LIBS swarm::core LABELS quick)

@@ -6,3 +6,7 @@ swarm_add_gtest(sim_theorem_test
   SOURCES theorem_test.cpp
   LIBS swarm::sim swarm::scenario
   LABELS quick)
+swarm_add_gtest(sim_saturation_test
+  SOURCES saturation_test.cpp
+  LIBS swarm::sim swarm::scenario
+  LABELS quick)

@@ -12,6 +12,7 @@
 
 #include "swarm/core/controller.hpp"
 #include "swarm/core/kinematics.hpp"
+#include "swarm/core/step_scale.hpp"
 #include "swarm/core/types.hpp"
 
 namespace swarm {
@@ -39,6 +40,8 @@ struct Scenario {
   ControllerParams controller;
   UnicycleGains unicycle;
   ActuatorLimits limits;
+  SaturationMode saturation = SaturationMode::kPerRobot;  ///< How commands meet the limits.
+  GuardParams guard;                                       ///< Off unless enabled.
   double tick_rate_hz = 100.0;       ///< Control (and pose) rate.
   double integration_step_s = 0.01;  ///< World integration step; divides the tick period.
   double duration_s = 10.0;
@@ -93,8 +96,19 @@ SwarmState InitialState(const Scenario& scenario);
 Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
                      const Positions& positions, const ConnectivityTerms& terms);
 
+/// The commands the actuators realise: ApplyActuatorLimits on each robot's command.
+std::vector<Command> ActuatedCommands(const Scenario& scenario,
+                                      const std::vector<Command>& commands);
+
+/// Advances every pose by one integration sub-step (TickPeriod() / SubstepsPerTick() seconds)
+/// under the actuated commands. StepWorld and the connectivity guard's prediction both integrate
+/// with this, so the guard predicts the simulated world bit for bit.
+void AdvanceSubstep(const Scenario& scenario, const std::vector<Command>& actuated,
+                    std::vector<Pose2>& poses);
+
 /// Advances the world one tick: applies the actuator model to each command and integrates the
-/// sub-steps. commands[k] is robot k's raw command. Returns the commands as applied.
+/// sub-steps. commands[k] is robot k's command as sent (raw, or scaled by ScaleCommand).
+/// Returns the commands as applied.
 std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Command>& commands,
                                SwarmState& state);
 

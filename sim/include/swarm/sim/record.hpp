@@ -3,6 +3,7 @@
 /// distributed recorder so that both write identical log.csv and summary.json files.
 
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -23,6 +24,7 @@ struct TickRecord {
   double lambda2 = 0.0;
   double beta = 0.0;
   double min_pair_distance_m = 0.0;
+  StepScale step;  ///< The swarm-wide factor the commands of this tick were scaled by.
 };
 
 /// Connectivity diagnostics of one configuration, as the coordinator computes them.
@@ -85,7 +87,25 @@ struct Summary {
   std::int64_t missing_ticks = 0;
   std::vector<std::pair<std::int64_t, std::int64_t>> missing_tick_ranges;  ///< [first, last].
   std::int64_t incomplete_rows = 0;
+
+  // How the discrete loop met its limits and whether it came to rest. "Controlled" robots are
+  // those without a script; a robot's velocity u is its world-frame (vx, vy), or v (cos theta,
+  // sin theta) for a unicycle. The tail is the last 10 % of the run's ticks (at least 2).
+  std::int64_t saturated_ticks = 0;         ///< Ticks with common saturation s < 1.
+  std::int64_t limited_ticks = 0;           ///< Ticks with a controlled robot at a limit.
+  std::int64_t guard_shortenings = 0;       ///< The guard's halvings, summed over ticks.
+  std::int64_t guard_shortened_ticks = 0;   ///< Ticks the guard shortened.
+  std::int64_t guard_infeasible_ticks = 0;  ///< Ticks not even a zero step kept D up.
+  double min_step_factor = 1.0;             ///< Smallest s * guard factor of the run.
+  double chatter_mps = 0.0;       ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
+  double tail_max_speed_mps = 0.0;  ///< Largest controlled |u| in the tail, m/s.
+  bool settled = false;           ///< tail_max_speed_mps < kSettledSpeedMps.
 };
+
+/// A run has settled when no controlled robot moves faster than this (m/s) at any tick of the
+/// last 10 % of the run: 1 mm/s, far below the 0.1 m/s-scale speeds of a saturated limit cycle
+/// and far above the ~1e-12 m/s of a converged run. Turning on the spot does not count.
+inline constexpr double kSettledSpeedMps = 1e-3;
 
 /// Folds tick records into a Summary.
 class SummaryBuilder {
@@ -96,12 +116,22 @@ class SummaryBuilder {
   Summary Finish() const;
 
  private:
+  void AddStepAndTail(const TickRecord& record);
+
   const Scenario* scenario_;
   Summary s_;
   std::vector<std::pair<int, int>> start_edges_;
   std::vector<bool> broken_;
   std::vector<Pose2> last_poses_;
   bool first_ = true;
+  // The tail: per tick, the largest controlled speed and the mean |u(k) - u(k-1)|.
+  struct TailRow {
+    double max_speed_mps;
+    double mean_change_mps;
+  };
+  std::size_t tail_length_;
+  std::deque<TailRow> tail_;
+  std::vector<Eigen::Vector2d> last_velocity_;
 };
 
 /// Distance from a point to the convex hull of a set of points (0 inside), metres.
