@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "swarm/core/graph.hpp"
+#include "swarm/core/potentials.hpp"
 #include "swarm/core/scenario.hpp"
 
 namespace swarm {
@@ -50,21 +51,41 @@ Command ScaleCommand(const Scenario& scenario, int k, const Command& raw, double
           Scaled(raw.omega_radps, factor)};
 }
 
-double PredictedMinLogDet(const Scenario& scenario, const std::vector<Pose2>& poses,
-                          const std::vector<Command>& raw, double factor) {
+TickPrediction PredictTick(const Scenario& scenario, const std::vector<Pose2>& poses,
+                           const std::vector<Command>& raw, double factor) {
   assert(raw.size() == poses.size());
   std::vector<Command> sent(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k) {
     sent[k] = ScaleCommand(scenario, static_cast<int>(k), raw[k], factor);
   }
   const std::vector<Command> actuated = ActuatedCommands(scenario, sent);
-  std::vector<Pose2> next = poses;
-  double lowest = std::numeric_limits<double>::infinity();
+  TickPrediction out{poses, std::numeric_limits<double>::infinity()};
   for (int s = 0; s < scenario.SubstepsPerTick(); ++s) {
-    AdvanceSubstep(scenario, actuated, next);
-    lowest = std::min(lowest, LogDetOf(next, scenario.controller.bump));
+    AdvanceSubstep(scenario, actuated, out.end);
+    out.min_log_det_m = std::min(out.min_log_det_m, LogDetOf(out.end, scenario.controller.bump));
   }
-  return lowest;
+  return out;
+}
+
+double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses) {
+  const ControllerParams& p = scenario.controller;
+  const Positions x = PositionsOf(poses);
+  double v = 0.0;
+  if (p.gains.kc != 0.0) {
+    const double log_det = LogDetM(Laplacian(x, p.bump));
+    v += p.gains.kc * (p.law == ConnectivityLaw::kBounded
+                           ? ConnectivityPotential(log_det, p.connectivity)
+                           : -log_det);
+  }
+  if (p.gains.kf != 0.0) {
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      if (const auto& goal = scenario.robots[k].goal_m) {
+        v += p.gains.kf * FormationPotential(x.col(static_cast<Eigen::Index>(k)), *goal);
+      }
+    }
+  }
+  if (p.gains.ka != 0.0) v += p.gains.ka * AvoidancePotential(x, p.avoidance);
+  return v;
 }
 
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
@@ -84,16 +105,27 @@ StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& p
   const double floor = std::log(band.alpha + scenario.guard.margin);  // -inf for 0
   // Computed the way the predictions are, so that a zero step compares equal to it.
   const double now = LogDetOf(poses, scenario.controller.bump);
-  const auto safe = [&](double guard) {
-    const double lowest = PredictedMinLogDet(scenario, poses, raw, out.saturation * guard);
-    return now > floor ? lowest > floor : lowest >= now;
+  // V if the controlled robots stood still (scripted ones still move).
+  const double v_still =
+      scenario.guard.descent ? SwarmPotential(scenario, PredictTick(scenario, poses, raw, 0.0).end)
+                             : 0.0;
+  enum class Verdict { kSafe, kCrossesFloor, kRaisesPotential };
+  const auto judge = [&](double guard) {
+    const TickPrediction next = PredictTick(scenario, poses, raw, out.saturation * guard);
+    const double lowest = next.min_log_det_m;
+    if (!(now > floor ? lowest > floor : lowest >= now)) return Verdict::kCrossesFloor;
+    if (scenario.guard.descent && SwarmPotential(scenario, next.end) > v_still) {
+      return Verdict::kRaisesPotential;
+    }
+    return Verdict::kSafe;
   };
-  while (!safe(out.guard)) {
+  for (Verdict v = judge(out.guard); v != Verdict::kSafe; v = judge(out.guard)) {
     if (out.guard == 0.0) {
       out.feasible = false;
       break;
     }
     ++out.shortenings;
+    if (v == Verdict::kCrossesFloor) ++out.connectivity_shortenings;
     out.guard = out.shortenings > kMaxGuardHalvings ? 0.0 : 0.5 * out.guard;
   }
   return out;

@@ -132,6 +132,7 @@ void SummaryBuilder::AddStepAndTail(const TickRecord& record) {
   if (step.saturation < 1.0) ++s_.saturated_ticks;
   s_.guard_shortenings += step.shortenings;
   if (step.shortenings > 0) ++s_.guard_shortened_ticks;
+  if (step.connectivity_shortenings > 0) ++s_.guard_connectivity_ticks;
   if (!step.feasible) ++s_.guard_infeasible_ticks;
   s_.min_step_factor = std::min(s_.min_step_factor, step.Factor());
 
@@ -235,11 +236,14 @@ std::string SummaryJson(const Summary& s, const Scenario& scenario) {
   j["missing_tick_ranges"] = s.missing_tick_ranges;
   j["incomplete_rows"] = s.incomplete_rows;
   j["saturation"] = scenario.saturation == SaturationMode::kCommon ? "common" : "per_robot";
-  j["guard"] = scenario.guard.enabled ? nlohmann::json{{"margin", scenario.guard.margin}} : nullptr;
+  j["guard"] = scenario.guard.enabled ? nlohmann::json{{"margin", scenario.guard.margin},
+                                                       {"descent", scenario.guard.descent}}
+                                     : nullptr;
   j["saturated_ticks"] = s.saturated_ticks;
   j["limited_ticks"] = s.limited_ticks;
   j["guard_shortenings"] = s.guard_shortenings;
   j["guard_shortened_ticks"] = s.guard_shortened_ticks;
+  j["guard_connectivity_ticks"] = s.guard_connectivity_ticks;
   j["guard_infeasible_ticks"] = s.guard_infeasible_ticks;
   j["min_step_factor"] = s.min_step_factor;
   j["chatter"] = Number(s.chatter_mps);

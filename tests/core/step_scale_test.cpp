@@ -10,6 +10,7 @@
 #include <numbers>
 #include <random>
 
+#include "random_config.hpp"
 #include "swarm/core/graph.hpp"
 #include "swarm/core/scenario.hpp"
 
@@ -111,7 +112,7 @@ TEST(ScaleCommand, UnicycleTraversesTheUnscaledArcForAShorterTime) {
 
 // The prediction is the world's own arithmetic: its last sub-step is StepWorld's pose, bit for
 // bit, and the minimum over sub-steps is no larger.
-TEST(PredictedMinLogDet, MatchesTheWorldStep) {
+TEST(PredictTick, MatchesTheWorldStep) {
   for (RobotModel model : {RobotModel::kSingleIntegrator, RobotModel::kUnicycle}) {
     Scenario s = Line(model, {0.0, 1.5, 2.9}, {-30.0, 1.5, 40.0});
     s.limits.v_max_mps = 40.0;
@@ -128,8 +129,8 @@ TEST(PredictedMinLogDet, MatchesTheWorldStep) {
       }
       SwarmState next = st;
       StepWorld(s, sent, next);
-      const double predicted = PredictedMinLogDet(s, st.poses, raw, factor);
-      EXPECT_LE(predicted, LogDetOf(s, next.poses));
+      const TickPrediction predicted = PredictTick(s, st.poses, raw, factor);
+      EXPECT_LE(predicted.min_log_det_m, LogDetOf(s, next.poses));
       // Sub-step by sub-step the same states:
       std::vector<Pose2> poses = st.poses;
       const std::vector<Command> actuated = ActuatedCommands(s, sent);
@@ -138,10 +139,13 @@ TEST(PredictedMinLogDet, MatchesTheWorldStep) {
         AdvanceSubstep(s, actuated, poses);
         lowest = std::min(lowest, LogDetOf(s, poses));
       }
-      EXPECT_EQ(predicted, lowest);
+      EXPECT_EQ(predicted.min_log_det_m, lowest);
       for (int k = 0; k < 3; ++k) {
         EXPECT_EQ(poses[k].x_m, next.poses[k].x_m);
         EXPECT_EQ(poses[k].y_m, next.poses[k].y_m);
+        EXPECT_EQ(predicted.end[k].x_m, next.poses[k].x_m);
+        EXPECT_EQ(predicted.end[k].y_m, next.poses[k].y_m);
+        EXPECT_EQ(predicted.end[k].theta_rad, next.poses[k].theta_rad);
       }
     }
   }
@@ -188,13 +192,14 @@ TEST(ComputeStepScale, GuardShortensAStepThatWouldDisconnect) {
     const ConnectivityTerms terms = ComputeConnectivityTerms(PositionsOf(st.poses), s.controller);
     const std::vector<Command> raw{RobotCommand(s, 0, st.poses, PositionsOf(st.poses), terms),
                                    RobotCommand(s, 1, st.poses, PositionsOf(st.poses), terms)};
-    ASSERT_EQ(PredictedMinLogDet(s, st.poses, raw, 1.0), -kInf);
+    ASSERT_EQ(PredictTick(s, st.poses, raw, 1.0).min_log_det_m, -kInf);
     const StepScale scale = ComputeStepScale(s, st.poses, terms);
     EXPECT_TRUE(scale.feasible);
     EXPECT_GT(scale.shortenings, 0);
+    EXPECT_EQ(scale.connectivity_shortenings, scale.shortenings);
     EXPECT_EQ(scale.guard, std::ldexp(1.0, -scale.shortenings));
-    EXPECT_GT(PredictedMinLogDet(s, st.poses, raw, scale.Factor()), -kInf);
-    EXPECT_EQ(PredictedMinLogDet(s, st.poses, raw, 2.0 * scale.Factor()), -kInf)
+    EXPECT_GT(PredictTick(s, st.poses, raw, scale.Factor()).min_log_det_m, -kInf);
+    EXPECT_EQ(PredictTick(s, st.poses, raw, 2.0 * scale.Factor()).min_log_det_m, -kInf)
         << "the largest safe halving";
   }
 }
@@ -256,6 +261,75 @@ TEST(ComputeStepScale, ScriptedRobotsCanMakeItInfeasible) {
   EXPECT_FALSE(scale.feasible);
   EXPECT_EQ(scale.guard, 0.0);
   EXPECT_EQ(scale.shortenings, kMaxGuardHalvings + 1);
+  EXPECT_EQ(scale.connectivity_shortenings, kMaxGuardHalvings + 1);
+}
+
+// SwarmPotential is the V whose gradient the controller follows, for both connectivity laws.
+TEST(SwarmPotential, GradientIsPotentialGradient) {
+  std::mt19937 rng(3);
+  for (ConnectivityLaw law : {ConnectivityLaw::kBounded, ConnectivityLaw::kLambda2Max}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      const Positions x = test::RandomConnectedConfig(rng, 5, test::kTableOne,
+                                                      {0.05, 0.6, 0.5, 0.05});
+      ASSERT_EQ(x.cols(), 5);
+      Scenario s = Line(RobotModel::kSingleIntegrator, {0, 0, 0, 0, 0}, {1, 2, 3, 4, 5});
+      s.robots[3].goal_m.reset();
+      s.controller.law = law;
+      s.controller.connectivity = {0.0, 50.0};  // the barrier acts
+      s.controller.gains = {1.3, 0.7, 0.2};
+      std::vector<Pose2> poses;
+      for (int k = 0; k < 5; ++k) poses.push_back({x(0, k), x(1, k), 0.0});
+      const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
+      const auto v = [&](const Positions& y) {
+        std::vector<Pose2> p;
+        for (int k = 0; k < 5; ++k) p.push_back({y(0, k), y(1, k), 0.0});
+        return SwarmPotential(s, p);
+      };
+      for (int k = 0; k < 5; ++k) {
+        const Eigen::Vector2d analytic =
+            PotentialGradient(k, x, s.robots[k].goal_m, s.controller, terms);
+        const Eigen::Vector2d fd = test::FiniteDifferenceGradient(v, x, k, 1e-5);
+        EXPECT_TRUE(test::GradientMatches(analytic, fd, 1e-5, 1e-6))
+            << "robot " << k << ": " << analytic.transpose() << " vs " << fd.transpose();
+      }
+    }
+  }
+}
+
+// Remark 2's far goals at 100 Hz: without descent V rises on some ticks (the saturated limit
+// cycle); with it V never rises, tick after tick.
+TEST(ComputeStepScale, DescentNeverRaisesThePotential) {
+  for (RobotModel model : {RobotModel::kSingleIntegrator, RobotModel::kUnicycle}) {
+    for (bool descent : {false, true}) {
+      Scenario s = Line(model, {-0.6, 0.6, 0.6, -0.6}, {-3.0, 7.0, 7.0, -3.0});
+      for (int k = 0; k < 4; ++k) {
+        s.robots[k].start.y_m = k == 0 || k == 1 ? -0.6 : 0.6;
+        s.robots[k].goal_m->y() = k == 0 || k == 1 ? -4.0 : 6.0;
+      }
+      s.guard = {true, 0.0, descent};
+      SwarmState st = InitialState(s);
+      int rises = 0;
+      double v = SwarmPotential(s, st.poses);
+      for (int tick = 0; tick < 3000; ++tick) {
+        const Positions x = PositionsOf(st.poses);
+        const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
+        const StepScale scale = ComputeStepScale(s, st.poses, terms);
+        std::vector<Command> sent;
+        for (int k = 0; k < 4; ++k) {
+          sent.push_back(ScaleCommand(s, k, RobotCommand(s, k, st.poses, x, terms), scale.Factor()));
+        }
+        StepWorld(s, sent, st);
+        const double next = SwarmPotential(s, st.poses);
+        rises += next > v ? 1 : 0;
+        v = next;
+      }
+      if (descent) {
+        EXPECT_EQ(rises, 0);
+      } else {
+        EXPECT_GT(rises, 100);
+      }
+    }
+  }
 }
 
 }  // namespace

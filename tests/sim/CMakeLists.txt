@@ -1,3 +1,4 @@
+find_package(nlohmann_json 3 REQUIRED)
 swarm_add_gtest(sim_runner_test
   SOURCES runner_test.cpp
   LIBS swarm::sim swarm::scenario
@@ -9,4 +10,8 @@ swarm_add_gtest(sim_theorem_test
 swarm_add_gtest(sim_saturation_test
   SOURCES saturation_test.cpp
   LIBS swarm::sim swarm::scenario
+  LABELS quick)
+swarm_add_gtest(sim_record_test
+  SOURCES record_test.cpp
+  LIBS swarm::sim nlohmann_json::nlohmann_json
   LABELS quick)

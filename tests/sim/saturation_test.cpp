@@ -194,32 +194,42 @@ TEST(PerRobotSaturation, BreaksTheCentroidLaw) {
   EXPECT_GT(CentroidLawError(s, run), 1e-6);
 }
 
-// At 100 Hz per-robot clipping leaves far-goal problems in saturated limit cycles; common
-// saturation lets them settle. Both counts are recorded (docs/controllers.md).
-TEST(CommonSaturation, FewerUnsettledRunsAt100Hz) {
+// At 100 Hz far goals (within 3 m of the start, up to 30 m apart) leave most problems in a
+// saturated limit cycle on the stiff barrier. Common saturation alone does not remove it: the
+// fastest robot is still at v_max every tick, only the centroid now converges. The guard's
+// descent condition does. All three counts are recorded (docs/controllers.md).
+TEST(CommonSaturation, DescentSettlesTheRunsPerRobotClippingLeavesUnsettled) {
+  struct Mode {
+    std::string name;
+    SaturationMode saturation;
+    bool descent;
+  };
+  const std::vector<Mode> modes{{"per_robot", SaturationMode::kPerRobot, false},
+                                {"common", SaturationMode::kCommon, false},
+                                {"common_descent", SaturationMode::kCommon, true}};
   for (RobotModel model : {RobotModel::kSingleIntegrator, RobotModel::kUnicycle}) {
     std::mt19937 rng(20261218);
-    int unsettled_per_robot = 0;
-    int unsettled_common = 0;
+    std::vector<int> unsettled(modes.size(), 0);
     for (int trial = 0; trial < 10; ++trial) {
       const std::uint32_t seed = rng();
-      for (SaturationMode mode : {SaturationMode::kPerRobot, SaturationMode::kCommon}) {
+      for (std::size_t m = 0; m < modes.size(); ++m) {
         std::mt19937 problem_rng(seed);
-        Scenario s = RandomHardProblem(problem_rng, {model, mode, false, 3.0}, 100.0, 60.0);
+        Scenario s = RandomHardProblem(problem_rng, {model, modes[m].saturation, modes[m].descent, 3.0},
+                                       100.0, 60.0);
         s.limits.v_max_mps = 0.5;
+        s.guard.descent = modes[m].descent;
         const testing::Run run = testing::RunAll(s);
-        std::printf("%d %s %d: settled %d tail %.3g chatter %.3g centroid %.3g sat %ld lim %ld side\n", trial, Name({model, mode}).c_str(), (int)s.robots.size(), run.summary.settled, run.summary.tail_max_speed_mps, run.summary.chatter_mps, *run.summary.centroid_error_m, run.summary.saturated_ticks, run.summary.limited_ticks);
         EXPECT_EQ(run.summary.disconnected_ticks, 0);
-        int& count = mode == SaturationMode::kCommon ? unsettled_common : unsettled_per_robot;
-        count += run.summary.settled ? 0 : 1;
+        unsettled[m] += run.summary.settled ? 0 : 1;
       }
     }
-    const std::string m = model == RobotModel::kUnicycle ? "unicycle" : "single_integrator";
-    RecordProperty("unsettled_per_robot_" + m, unsettled_per_robot);
-    RecordProperty("unsettled_common_" + m, unsettled_common);
-    std::printf("%s: unsettled of 10 at 100 Hz: per-robot %d, common %d\n", m.c_str(),
-                unsettled_per_robot, unsettled_common);
-    EXPECT_LT(unsettled_common, unsettled_per_robot) << m;
+    const std::string model_name = model == RobotModel::kUnicycle ? "unicycle" : "single_integrator";
+    for (std::size_t m = 0; m < modes.size(); ++m) {
+      RecordProperty("unsettled_" + modes[m].name + "_" + model_name, unsettled[m]);
+      std::printf("%s, %s: %d of 10 unsettled at 100 Hz\n", model_name.c_str(),
+                  modes[m].name.c_str(), unsettled[m]);
+    }
+    EXPECT_LT(unsettled[2], unsettled[0]) << model_name;
   }
 }
 

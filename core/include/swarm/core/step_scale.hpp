@@ -32,6 +32,11 @@ struct GuardParams {
   bool enabled = false;
   /// D is kept above alpha + margin (dimensionless, >= 0, alpha + margin < alpha_bar).
   double margin = 0.0;
+  /// Also halve until the controller's potential V (SwarmPotential) at the end of the tick is no
+  /// larger than if the controlled robots stood still: V never increases through their motion,
+  /// the discrete counterpart of dV/dt <= 0 behind Thm IV.1. Removes the limit cycles a stiff
+  /// barrier causes at 100 Hz, at the price of more shortenings.
+  bool descent = false;
 };
 
 /// Halvings the guard tries before it stops the controlled robots outright (factor 0):
@@ -45,7 +50,8 @@ struct StepScale {
   double saturation = 1.0;
   /// The guard's backtracking factor: 2^-shortenings, or 0 when the halvings ran out.
   double guard = 1.0;
-  int shortenings = 0;  ///< Halvings the guard made this tick.
+  int shortenings = 0;  ///< Halvings the guard made this tick (for D and for descent).
+  int connectivity_shortenings = 0;  ///< Of those, halvings a predicted D at the floor forced.
   /// False when not even guard = 0 keeps D above the guard's floor: scripted robots (which the
   /// guard cannot slow) or non-finite commands move the swarm across it regardless.
   bool feasible = true;
@@ -65,19 +71,33 @@ double CommonSaturation(const Scenario& scenario, const std::vector<Command>& ra
 /// NaN at factor 0). Factor 1 returns the raw command bit for bit.
 Command ScaleCommand(const Scenario& scenario, int k, const Command& raw, double factor);
 
-/// The smallest log D over the integration sub-steps of one tick that starts at `poses` with
-/// the raw commands scaled by `factor` (ScaleCommand, ActuatedCommands, AdvanceSubstep: the
-/// world's own arithmetic). -infinity if some sub-step disconnects the graph.
-double PredictedMinLogDet(const Scenario& scenario, const std::vector<Pose2>& poses,
-                          const std::vector<Command>& raw, double factor);
+/// One tick of the world as the guard predicts it.
+struct TickPrediction {
+  std::vector<Pose2> end;      ///< The poses at the next tick.
+  double min_log_det_m = 0.0;  ///< Smallest log D over the sub-steps; -inf if one disconnects.
+};
+
+/// Integrates one tick from `poses` with the raw commands scaled by `factor` exactly as the
+/// simulated world does (ScaleCommand, ActuatedCommands, AdvanceSubstep), so in `swarm sim` and
+/// lockstep runs the prediction is the next tick bit for bit. D is checked after every
+/// sub-step, not in between them.
+TickPrediction PredictTick(const Scenario& scenario, const std::vector<Pose2>& poses,
+                           const std::vector<Command>& raw, double factor);
+
+/// V = kc V_conn + kf sum_k Vf_k + ka Va at these poses: the potential whose gradient
+/// PotentialGradient is (V_conn = Vc for the bounded law, -log D for lambda2-max; robots
+/// without a goal have no Vf). Dimensionless V_conn; Vf and Va as in potentials.hpp.
+double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses);
 
 /// The coordinator's decision for one tick, from every pose and its terms: each robot's raw
 /// command (RobotCommand), common saturation if the scenario asks for it, then the guard if
 /// enabled. Above the guard's floor alpha + margin a step is safe when D stays above the floor at
 /// every sub-step; at or below it (a start inside the margin, connectivity already lost) when D
-/// does not fall further. Halves the guard factor until the step is safe, at most
-/// kMaxGuardHalvings times, then tries 0 (feasible = false if that fails too). Per-robot
-/// saturation without the guard returns StepScale{} without computing anything.
+/// does not fall further; with `descent` also when it does not raise V (see GuardParams).
+/// Halves the guard factor until the step is safe, at most kMaxGuardHalvings times, then tries 0
+/// (feasible = false if that fails too: only scripted robots or non-finite commands, which the
+/// factor cannot slow, can make a zero step unsafe). Per-robot saturation without the guard
+/// returns StepScale{} without computing anything.
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
                            const ConnectivityTerms& terms);
 

@@ -95,6 +95,7 @@ struct Summary {
   std::int64_t limited_ticks = 0;           ///< Ticks with a controlled robot at a limit.
   std::int64_t guard_shortenings = 0;       ///< The guard's halvings, summed over ticks.
   std::int64_t guard_shortened_ticks = 0;   ///< Ticks the guard shortened.
+  std::int64_t guard_connectivity_ticks = 0;  ///< Of those, ticks a predicted D forced it.
   std::int64_t guard_infeasible_ticks = 0;  ///< Ticks not even a zero step kept D up.
   double min_step_factor = 1.0;             ///< Smallest s * guard factor of the run.
   double chatter_mps = 0.0;       ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
