@@ -115,40 +115,54 @@ double ArcLawError(const Scenario& s, const testing::Run& run) {
   return worst;
 }
 
+// Half the problems get alpha > 0 and half a guard margin, both below the start's D and
+// alpha_bar; odd trials add the descent condition. Returns the guard's floor alpha + margin.
+double RandomBand(std::mt19937& rng, int trial, Scenario& s) {
+  ConnectivityParams& band = s.controller.connectivity;
+  const double start = std::exp(LogDetM(Laplacian(PositionsOf(InitialState(s).poses), s.controller.bump)));
+  const double top = std::min(start, band.alpha_bar);
+  if (rng() % 2 == 0) band.alpha = 0.5 * top;
+  if (rng() % 2 == 0) s.guard.margin = 0.5 * (top - band.alpha);
+  s.guard.descent = trial % 2 == 1;
+  return band.alpha + s.guard.margin;
+}
+
 class Guarded : public ::testing::TestWithParam<Options> {};
 
-// With the guard, D > alpha (here: connected, lambda2 > 0) at every tick, whatever the rate and
-// gains; without it some of the same problems disconnect, so the check can fail.
-TEST_P(Guarded, ConnectedAtEveryTickForAnyRateAndGains) {
+// With the guard, D > alpha + margin (and lambda2 > 0) at every tick, whatever the rate and
+// gains; without it some of the same problems cross, so the check can fail.
+TEST_P(Guarded, AboveTheFloorAtEveryTickForAnyRateAndGains) {
   std::mt19937 rng(20261216);
-  int disconnected_unguarded = 0;
-  std::int64_t shortenings = 0;
+  int crossed_unguarded = 0;
+  std::int64_t connectivity_ticks = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const auto [rate, duration] = RandomTiming(rng);
-    const std::uint32_t seed = rng();
-    Options o = GetParam();
-    std::mt19937 problem_rng(seed);
-    const Scenario s = RandomHardProblem(problem_rng, o, rate, duration);
+    Scenario s = RandomHardProblem(rng, GetParam(), rate, duration);
+    const double floor = RandomBand(rng, trial, s);
     SCOPED_TRACE("trial " + std::to_string(trial) + ": " + std::to_string(s.robots.size()) +
                  " robots at " + std::to_string(rate) + " Hz, v_max " +
-                 std::to_string(s.limits.v_max_mps));
+                 std::to_string(s.limits.v_max_mps) + ", floor " + std::to_string(floor));
     const testing::Run run = testing::RunAll(s);
     for (const TickRecord& r : run.records) {
-      ASSERT_GT(r.log_det_m, std::log(s.controller.connectivity.alpha)) << "tick " << r.tick;
+      ASSERT_GT(r.log_det_m, std::log(floor)) << "tick " << r.tick;
       ASSERT_GT(r.lambda2, 0.0) << "tick " << r.tick;
     }
     EXPECT_EQ(run.summary.guard_infeasible_ticks, 0);
-    shortenings += run.summary.guard_shortenings;
+    connectivity_ticks += run.summary.guard_connectivity_ticks;
 
-    o.guard = false;
-    std::mt19937 same_rng(seed);
-    const testing::Run unguarded = testing::RunAll(RandomHardProblem(same_rng, o, rate, duration));
-    disconnected_unguarded += unguarded.summary.disconnected_ticks > 0 ? 1 : 0;
+    s.guard.enabled = false;
+    const testing::Run unguarded = testing::RunAll(s);
+    crossed_unguarded += std::any_of(unguarded.records.begin(), unguarded.records.end(),
+                                     [&](const TickRecord& r) {
+                                       return !(r.log_det_m > std::log(floor));
+                                     })
+                             ? 1
+                             : 0;
   }
-  RecordProperty("disconnected_without_guard", disconnected_unguarded);
-  RecordProperty("guard_shortenings", static_cast<int>(shortenings));
-  EXPECT_GT(disconnected_unguarded, 0);
-  EXPECT_GT(shortenings, 0);
+  RecordProperty("crossed_without_guard", crossed_unguarded);
+  RecordProperty("guard_connectivity_ticks", static_cast<int>(connectivity_ticks));
+  EXPECT_GT(crossed_unguarded, 0);
+  EXPECT_GT(connectivity_ticks, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(
