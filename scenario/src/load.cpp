@@ -62,6 +62,7 @@ struct Nodes {
   YAML::Node root;
   Value rho2;
   Value alpha;
+  Value alpha_bar;
   Value r;
   YAML::Node robots;
   std::vector<YAML::Node> starts;
@@ -114,15 +115,21 @@ void ParseParameters(const Reader& reader, const Map& top, Scenario& s, Nodes& n
   s.controller.avoidance = {big_r.x, small_r.x};
   nodes.rho2 = rho2;
   nodes.alpha = alpha;
+  nodes.alpha_bar = alpha_bar;
   nodes.r = small_r;
 }
 
-/// limits: optional; a limit and its dead zone checked together.
+/// limits: optional; a limit and its dead zone checked together; how the swarm meets them.
 void ParseLimits(const Reader& reader, const Map& top, Scenario& s, const Nodes& nodes) {
   if (!top.Has("limits")) return;
-  const Map limits =
-      reader.Fields(top.Optional("limits"), "limits",
-                    {"v_max", "omega_max", "dead_zone_v", "dead_zone_omega"}, nodes.root);
+  const Map limits = reader.Fields(
+      top.Optional("limits"), "limits",
+      {"v_max", "omega_max", "dead_zone_v", "dead_zone_omega", "saturation"}, nodes.root);
+  if (limits.Has("saturation")) {
+    const std::string mode = reader.OneOf(limits.Optional("saturation"),
+                                          limits.Child("saturation"), {"per_robot", "common"});
+    s.saturation = mode == "common" ? SaturationMode::kCommon : SaturationMode::kPerRobot;
+  }
   const auto limit_pair = [&](const char* max_key, const char* dead_key, double& max_out,
                               double& dead_out) {
     const auto max = ReadOptionalValue(reader, limits, max_key);
@@ -140,6 +147,27 @@ void ParseLimits(const Reader& reader, const Map& top, Scenario& s, const Nodes&
   limit_pair("v_max", "dead_zone_v", s.limits.v_max_mps, s.limits.dead_zone_v_mps);
   limit_pair("omega_max", "dead_zone_omega", s.limits.omega_max_radps,
              s.limits.dead_zone_omega_radps);
+}
+
+/// guard: optional; present means on. The floor alpha + margin must lie below alpha_bar, where
+/// the connectivity term still pushes D up.
+void ParseGuard(const Reader& reader, const Map& top, Scenario& s, const Nodes& nodes) {
+  if (!top.Has("guard")) return;
+  const Map guard = reader.Fields(top.Optional("guard"), "guard", {"margin", "descent"}, nodes.root);
+  s.guard.enabled = true;
+  if (const auto margin = ReadOptionalValue(reader, guard, "margin")) {
+    RequireAtLeast(reader, *margin, 0.0);
+    const ConnectivityParams& band = s.controller.connectivity;
+    if (!(band.alpha + margin->x < band.alpha_bar)) {
+      reader.Fail(margin->node, margin->field, Render(margin->node),
+                  "alpha (" + Render(nodes.alpha.node) + ") + margin must be smaller than "
+                  "alpha_bar (" + Render(nodes.alpha_bar.node) + ")");
+    }
+    s.guard.margin = margin->x;
+  }
+  if (guard.Has("descent")) {
+    s.guard.descent = reader.Bool(guard.Optional("descent"), guard.Child("descent"));
+  }
 }
 
 /// rate, integration_step and duration.
@@ -310,12 +338,13 @@ Scenario ParseChecked(const Reader& reader, const YAML::Node& root) {
   Nodes nodes;
   nodes.root = root;
   const Map top = reader.Fields(root, "",
-                                {"name", "model", "controller", "parameters", "limits", "rate",
-                                 "integration_step", "duration", "robots"});
+                                {"name", "model", "controller", "parameters", "limits", "guard",
+                                 "rate", "integration_step", "duration", "robots"});
   s.name = reader.String(top.Required("name"), "name");
   ParseKinds(reader, top, s);
   ParseParameters(reader, top, s, nodes);
   ParseLimits(reader, top, s, nodes);
+  ParseGuard(reader, top, s, nodes);
   ParseTiming(reader, top, s, nodes);
   ParseRobots(reader, top, s, nodes);
   CheckStartSpacing(reader, s, nodes);

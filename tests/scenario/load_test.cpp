@@ -171,6 +171,8 @@ robots:
   EXPECT_TRUE(std::isinf(s.limits.omega_max_radps));
   EXPECT_EQ(s.limits.dead_zone_v_mps, 0.0);
   EXPECT_EQ(s.limits.dead_zone_omega_radps, 0.0);
+  EXPECT_EQ(s.saturation, SaturationMode::kPerRobot);
+  EXPECT_FALSE(s.guard.enabled);
   EXPECT_DOUBLE_EQ(s.tick_rate_hz, 100.0);
   EXPECT_DOUBLE_EQ(s.integration_step_s, 0.01);
   EXPECT_EQ(s.SubstepsPerTick(), 1);
@@ -179,6 +181,49 @@ robots:
   EXPECT_EQ(s.robots[1].id, 12);
   ASSERT_TRUE(s.robots[1].script.has_value());
   EXPECT_EQ(s.robots[1].script->v_mps, 0.0);
+}
+
+TEST(LoadScenario, SaturationAndGuard) {
+  Scenario s = LoadScenarioText(
+      With("  dead_zone_omega: 0.05\n", "  dead_zone_omega: 0.05\n  saturation: common\n"
+                                        "guard: {margin: 0.25, descent: true}\n"),
+      kSource);
+  EXPECT_EQ(s.saturation, SaturationMode::kCommon);
+  EXPECT_TRUE(s.guard.enabled);
+  EXPECT_DOUBLE_EQ(s.guard.margin, 0.25);
+  EXPECT_TRUE(s.guard.descent);
+  s = LoadScenarioText(With("  v_max: 0.5\n", "  v_max: 0.5\n  saturation: per_robot\n") +
+                           "guard: {}\n",
+                       kSource);
+  EXPECT_EQ(s.saturation, SaturationMode::kPerRobot);
+  EXPECT_TRUE(s.guard.enabled) << "an empty guard map turns it on with its defaults";
+  EXPECT_EQ(s.guard.margin, 0.0);
+  EXPECT_FALSE(s.guard.descent);
+}
+
+TEST(LoadScenario, BadSaturationAndGuardValues) {
+  const std::string limits = "  dead_zone_omega: 0.05\n";
+  EXPECT_EQ(std::string(Catch(With(limits, limits + "  saturation: shared\n")).what()),
+            "fixture.yaml:21:15: limits.saturation = shared: must be one of per_robot, common");
+  EXPECT_SCENARIO_ERROR(With(limits, limits + "  saturation: 1\n"), "limits.saturation", "1", 21);
+  const std::string rate = "rate: 100\n";
+  const auto guard = [&](const std::string& text) { return With(rate, text + "\n" + rate); };
+  EXPECT_EQ(std::string(Catch(guard("guard: {margin: 1.0}")).what()),
+            "fixture.yaml:21:17: guard.margin = 1.0: alpha (0.0) + margin must be smaller than "
+            "alpha_bar (1.0)");
+  EXPECT_SCENARIO_ERROR(guard("guard: {margin: -0.1}"), "guard.margin", "-0.1", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: {margin: .nan}"), "guard.margin", ".nan", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: {margin: \"0.1\"}"), "guard.margin", "0.1", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: {descent: yes please}"), "guard.descent", "yes please", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: {margn: 0.1}"), "guard.margn", "0.1", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: on"), "guard", "on", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard:"), "guard", "null", 21);
+  EXPECT_SCENARIO_ERROR(guard("guard: {margin: 0.1}\nguard: {}"), "guard", "{}", 22);
+  // The floor is alpha + margin.
+  EXPECT_SCENARIO_ERROR(With("  alpha: 0.0", "  alpha: 0.5", guard("guard: {margin: 0.5}")),
+                        "guard.margin", "0.5", 21);
+  EXPECT_NO_THROW(
+      LoadScenarioText(With("  alpha: 0.0", "  alpha: 0.5", guard("guard: {margin: 0.4}")), kSource));
 }
 
 TEST(LoadScenario, RateChangesDefaultStepAndAcceptsDividingSteps) {

@@ -28,6 +28,15 @@
 ///   omega_max: 4.0                  # > 0, default infinity (no limit)
 ///   dead_zone_v: 0.0                # >= 0, < v_max, default 0 (no dead zone)
 ///   dead_zone_omega: 0.0            # >= 0, < omega_max, default 0 (no dead zone)
+///   saturation: per_robot           # per_robot (default): each robot clipped on its own |
+///                                   #   common: every controlled robot scaled by one factor
+///                                   #   so the fastest is at its limit -> saturation
+/// guard:                            # optional map; present turns the discrete connectivity
+///                                   #   guard on (core/include/swarm/core/step_scale.hpp)
+///   margin: 0.0                     # >= 0, default 0: D is kept above alpha + margin, which
+///                                   #   must be smaller than alpha_bar     -> guard.margin
+///   descent: false                  # true | false, default false: also keep the controller's
+///                                   #   potential from rising           -> guard.descent
 /// rate: 100                         # optional, Hz, > 0, default 100     -> tick_rate_hz
 /// integration_step: 0.001           # optional, s, > 0, default 1/rate   -> integration_step_s
 ///                                   #   1/rate must be a whole multiple of it (1e-9 relative)
@@ -46,7 +55,8 @@
 /// Further rules: a robot may not have both goal and motion; a single integrator's scripted
 /// motion must have omega = 0 (it moves along its start heading); start positions must be more
 /// than r apart; the start configuration must satisfy D = det M > alpha (in particular it must
-/// be connected).
+/// be connected). It may start at or below alpha + margin: the guard then only keeps D from
+/// falling further.
 
 #include <cstddef>
 #include <string>
