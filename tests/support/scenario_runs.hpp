@@ -44,7 +44,8 @@ inline Positions Goals(const Scenario& s) {
 inline const std::vector<std::string>& ShippedNames() {
   static const std::vector<std::string> names{
       "motivating_lambda2", "motivating_bounded", "experiment1", "experiment2",
-      "experiment3",        "experiment4",        "crossing",    "disconnected_goals"};
+      "experiment3",        "experiment4",        "crossing",    "disconnected_goals",
+      "remark2_offset",     "far_goals"};
   return names;
 }
 
