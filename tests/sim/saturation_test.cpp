@@ -18,11 +18,16 @@ struct Options {
   SaturationMode saturation = SaturationMode::kPerRobot;
   bool guard = false;
   double max_goal_offset_m = 70.0;  ///< How far the goals' box may be from the start.
+  friend void PrintTo(const Options& o, std::ostream* os);
 };
 
 std::string Name(const Options& o) {
   return std::string(o.model == RobotModel::kUnicycle ? "unicycle" : "single_integrator") +
          (o.saturation == SaturationMode::kCommon ? "_common" : "_per_robot");
+}
+
+void PrintTo(const Options& o, std::ostream* os) {
+  *os << Name(o) << (o.guard ? " guarded" : "");
 }
 
 double LogUniform(std::mt19937& rng, double lo, double hi) {
