@@ -32,6 +32,11 @@ REACHED = 1e-2      # sweep: formation reached [m]
 NOT_REACHED = 0.05  # sweep: lambda2-max misses the formation [m]
 SETTLE_WINDOW = 40.0  # experiment 1: det M >= alpha_bar over the last 40 s
 FORMATION_RUNS = ["experiment2", "experiment4", "crossing"]
+# The saturation study (cli/src/report_command.cpp): scenarios where the modes differ.
+STUDY_CENTROID = ["remark2_offset", "far_goals"]
+STUDY_SETTLE = ["disconnected_goals", "remark2_offset", "far_goals"]
+STUDY_MODES = [("per_robot", "per-robot"), ("per_robot_guard", "per-robot + guard"),
+               ("common_guard", "common + guard"), ("common_descent", "common + guard + descent")]
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -297,6 +302,59 @@ def missing(runs, names):
     return ("missing: " + ", ".join(gone) + " (run failed)") if gone else None
 
 
+def study_claims(study_runs):
+    """C10-C15: the guard, common saturation and the descent condition (issue 16)."""
+    out = []
+    by = {(r.entry["study_scenario"], int(r.entry["rate"]), r.entry["mode"]): r for r in study_runs}
+
+    text = ("With the discrete connectivity guard (issue 16) D > α at every tick: λ2 > 0 and no "
+            "infeasible tick in every study run with the guard on, at 100 Hz and 1 kHz")
+    guarded = [r for r in study_runs if r.entry["mode"] != "per_robot"]
+    gone = [r.name for r in guarded if r.summary is None]
+    if not guarded or gone:
+        out.append(Claim(text, "missing: " + (", ".join(gone) or "study") + " (run failed)", False))
+    else:
+        disc = sum(r.value("disconnected_ticks") for r in guarded)
+        infeasible = sum(r.value("guard_infeasible_ticks") for r in guarded)
+        low = min(r.value("min_lambda2") for r in guarded)
+        acted = [r for r in guarded if r.value("guard_connectivity_ticks") > 0]
+        out.append(Claim(text, f"{len(guarded)} guarded runs: min λ2 {fmt(low)}, disconnected ticks "
+                         f"{disc}, infeasible ticks {infeasible}; D forced a shortening on "
+                         f"{sum(r.value('guard_connectivity_ticks') for r in acted)} ticks of "
+                         f"{len(acted)} runs", disc == 0 and infeasible == 0 and low > 0))
+
+    def per_case(names, rate, mode, key):
+        runs = [by.get((n, rate, mode)) for n in names]
+        if any(r is None or r.summary is None for r in runs):
+            return None, "missing: " + ", ".join(f"{n} {rate} Hz {mode}" for n, r in zip(names, runs)
+                                                 if r is None or r.summary is None) + " (run failed)"
+        vals = [r.value(key) for r in runs]
+        return vals, "; ".join(f"{n} {fmt(v) if not isinstance(v, bool) else ('yes' if v else 'no')}"
+                               for n, v in zip(names, vals))
+
+    cases = ("goals 10 m apart off-centre (remark2_offset) and 70 m away with kf = 10 (far_goals)")
+    for mode, label, expect in [("per_robot", "per-robot clipping (the default)", "fails here"),
+                                ("common_guard", "common saturation", "kept")]:
+        text = (f"Prop. IV.3 in the discrete loop at 100 Hz with {label}: centroid error < 1e-3 m, "
+                f"{cases}")
+        vals, measured = per_case(STUDY_CENTROID, 100, mode, "centroid_error")
+        ok = vals is not None and all(v is not None and v < SMALL for v in vals)
+        out.append(Claim(text, "centroid error [m]: " + measured if vals else measured, ok))
+
+    settle_cases = "disconnected_goals, remark2_offset and far_goals"
+    for rate, mode, label in [(100, "per_robot", "100 Hz, per-robot clipping"),
+                              (100, "common_descent", "100 Hz, common saturation + guard with descent"),
+                              (1000, "per_robot", "1 kHz, per-robot clipping")]:
+        text = (f"The swarm comes to rest ({label}): settled (every robot below "
+                f"1 mm/s over the last 10 % of the run) in {settle_cases}")
+        vals, measured = per_case(STUDY_SETTLE, rate, mode, "settled")
+        chat, _ = per_case(STUDY_SETTLE, rate, mode, "chatter")
+        if vals is not None:
+            measured = "settled: " + measured + "; chatter [m/s]: " + ", ".join(fmt(c) for c in chat)
+        out.append(Claim(text, measured, vals is not None and all(vals)))
+    return out
+
+
 def claims(runs, shipped, sweep_runs):
     out = []
     all_runs = shipped + sweep_runs
@@ -452,7 +510,28 @@ def display_path(path, source_dir, out_dir):
     return real
 
 
-def page(manifest, runs, shipped, sweep_runs, claim_rows, figures, conn_figs):
+def study_table(study_runs):
+    """Markdown rows of the saturation study: one row per scenario and rate, one cell per mode."""
+    by = {(r.entry["study_scenario"], int(r.entry["rate"]), r.entry["mode"]): r for r in study_runs}
+    keys = sorted({(r.entry["study_scenario"], int(r.entry["rate"])) for r in study_runs})
+    L = ["| scenario | rate [Hz] | " + " | ".join(label for _, label in STUDY_MODES) + " |",
+         "|---|---|" + "---|" * len(STUDY_MODES)]
+    for name, rate in keys:
+        cells = []
+        for mode, _ in STUDY_MODES:
+            r = by.get((name, rate, mode))
+            if r is None or r.summary is None:
+                cells.append("failed")
+                continue
+            v = r.value
+            settled = "yes" if v("settled") else "**no**"
+            cells.append(f"{fmt(v('centroid_error'))} / {settled} / {fmt(v('chatter'))} / "
+                         f"{fmt(v('guard_connectivity_ticks'))} ({fmt(v('guard_shortened_ticks'))})")
+        L.append(f"| {name} | {rate} | " + " | ".join(cells) + " |")
+    return L
+
+
+def page(manifest, runs, shipped, sweep_runs, study_runs, claim_rows, figures, conn_figs):
     out_dir, src = manifest["out_dir"], manifest["source_dir"]
     quick = manifest["quick"]
     runner = manifest["runner"]
@@ -472,8 +551,9 @@ def page(manifest, runs, shipped, sweep_runs, claim_rows, figures, conn_figs):
     L.append(f"- Date: {date}")
     L.append("- Mode: " + ("**quick** (shipped scenarios capped at 5 s, sweep sides 0.5, 1.5, 3.0 m "
                            "for 10 s; claims computed the same way and may FAIL)" if quick else "full"))
-    failed = [r.name for r in shipped + sweep_runs if not r.ok]
-    L.append(f"- Runs: {len(shipped)} shipped scenarios, {len(sweep_runs)} sweep runs"
+    failed = [r.name for r in shipped + sweep_runs + study_runs if not r.ok]
+    L.append(f"- Runs: {len(shipped)} shipped scenarios, {len(sweep_runs)} sweep runs, "
+             f"{len(study_runs)} saturation study runs (always `swarm sim`)"
              + (f"; **failed: {', '.join(failed)}**" if failed else "; all ended normally"))
     L.append("")
 
@@ -492,7 +572,12 @@ def page(manifest, runs, shipped, sweep_runs, claim_rows, figures, conn_figs):
              "r) of every summary; C6 `centroid_error` = |mean final position − mean goal|; C7 "
              "`goal_hull_distance` = farthest final position outside the goals' convex hull; C8 "
              "final positions from the last log row; C9 `max_final_goal_error` of each sweep run "
-             "(reached: < 1e-2 m; missed: > 0.05 m).")
+             "(reached: < 1e-2 m; missed: > 0.05 m); C10–C15 the saturation study below: C10 "
+             "`disconnected_ticks`, `min_lambda2` and `guard_infeasible_ticks` of every run with "
+             "the guard, C11–C12 `centroid_error`, C13–C15 `settled` (and `chatter`, the mean "
+             "|u(k) − u(k−1)| over the last 10 % of the run). C11 and C13 state the paper's "
+             "continuous-time result where the default discrete loop is known not to keep it "
+             "(docs/controllers.md): FAIL is the expected verdict there.")
     L.append("")
 
     L.append("## Figures")
@@ -543,6 +628,21 @@ def page(manifest, runs, shipped, sweep_runs, claim_rows, figures, conn_figs):
     if "sweep.png" in figures:
         L.append("![sweep.png](sweep.png)")
         L.append("")
+
+    L.append("## Saturation and the guard")
+    L.append("")
+    L.append("Every shipped scenario at 100 Hz and 1 kHz, in four ways of meeting the speed limits "
+             "(issue 16; docs/controllers.md): per-robot clipping (the default), the same with the "
+             "discrete connectivity guard (`guard: {}`), common saturation with the guard "
+             "(`limits: {saturation: common}`), and that with the guard's descent condition "
+             "(`guard: {descent: true}`). Always run in-process (`swarm sim`): the distributed "
+             "processes do not apply the factor yet. Scenario files: `study/*.yaml`.")
+    L.append("")
+    L.append("Each cell: centroid error [m] / settled / chatter [m/s] / ticks the guard shortened "
+             "for D (all shortened ticks).")
+    L.append("")
+    L.extend(study_table(study_runs))
+    L.append("")
 
     L.append("## Runs")
     L.append("")
@@ -613,6 +713,7 @@ def main():
     all_runs = [Run(e) for e in manifest["runs"]]
     shipped = [r for r in all_runs if r.group == "shipped"]
     sweep_runs = [r for r in all_runs if r.group == "sweep"]
+    study_runs = [r for r in all_runs if r.group == "study"]
     runs = {r.name: r for r in shipped}
 
     figures = set()
@@ -629,8 +730,8 @@ def main():
         if name:
             conn[r.name] = name
 
-    rows = claims(runs, shipped, sweep_runs)
-    text = page(manifest, runs, shipped, sweep_runs, rows, figures, conn)
+    rows = claims(runs, shipped, sweep_runs) + study_claims(study_runs)
+    text = page(manifest, runs, shipped, sweep_runs, study_runs, rows, figures, conn)
     with open(os.path.join(out_dir, "README.md"), "w") as f:
         f.write(text + "\n")
     passed = sum(c.passed for c in rows)

@@ -1,6 +1,7 @@
 // `swarm report`: runs every shipped scenario and the formation sweep with the selected runner
-// (this same binary, `sim` or `run --lockstep`), then calls report/plot.py, which draws the
-// figures and writes the results page with the claims table from the logs and summaries.
+// (this same binary, `sim` or `run --lockstep`) and the saturation study with `sim`, then calls
+// report/plot.py, which draws the figures and writes the results page with the claims table from
+// the logs and summaries.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -41,16 +42,19 @@ struct ReportOptions {
   std::string python = "/usr/bin/python3";
 };
 
-// One scenario to run. Sweep runs also carry the sweep's coordinates.
+// One scenario to run. Sweep and study runs also carry their coordinates.
 struct Job {
   std::string name;
-  std::string group;  // "shipped" or "sweep"
+  std::string group;  // "shipped", "sweep" or "study"
   fs::path scenario;
   fs::path source;  // the shipped file a quick copy was made from (else = scenario)
   fs::path out;
   double side_m = 0.0;
   std::string controller;
   double alpha_bar = 0.0;
+  std::string scenario_name;  // study: the shipped scenario
+  double rate_hz = 0.0;       // study
+  std::string mode;           // study: a StudyMode tag
   // Filled by the run.
   bool ok = false;
   std::string status = "not run";
@@ -132,6 +136,58 @@ std::string SweepYaml(const std::string& name, double side, const std::string& c
   return y.str();
 }
 
+// The saturation study (docs/controllers.md, "Saturation and the guard"): every shipped scenario
+// at 100 Hz and 1 kHz under four ways of meeting the limits.
+struct StudyMode {
+  const char* tag;
+  const char* saturation;  // limits.saturation, or nullptr for the default
+  const char* guard;       // the guard map, or nullptr for none
+};
+constexpr StudyMode kStudyModes[] = {{"per_robot", nullptr, nullptr},
+                                     {"per_robot_guard", nullptr, "{}"},
+                                     {"common_guard", "common", "{}"},
+                                     {"common_descent", "common", "{descent: true}"}};
+// The cases --quick keeps: far or far-apart goals, where the modes differ.
+const std::vector<std::string> kQuickStudyScenarios = {"disconnected_goals", "remark2_offset",
+                                                       "far_goals"};
+
+// A copy of a shipped scenario (flow-style `limits: {...}` or none, as every shipped file has)
+// renamed, at another rate and with the mode's saturation and guard. An integration step longer
+// than the new tick period is dropped (one sub-step a tick).
+std::string StudyYaml(const std::string& yaml, const std::string& name, double rate_hz,
+                      const StudyMode& mode, const fs::path& file) {
+  static const std::regex kName(R"(^name:.*$)");
+  static const std::regex kRate(R"(^rate:.*$)");
+  static const std::regex kStep(R"(^integration_step:\s*([-+0-9.eE]+).*$)");
+  static const std::regex kLimits(R"(^limits:\s*\{(.*)$)");
+  std::istringstream in(yaml);
+  std::ostringstream out;
+  bool rate = false;
+  bool limits = false;
+  for (std::string line; std::getline(in, line);) {
+    std::smatch m;
+    if (std::regex_match(line, kName)) {
+      line = "name: " + name;
+    } else if (std::regex_match(line, kRate)) {
+      line = "rate: " + Fixed(rate_hz, 0);
+      rate = true;
+    } else if (std::regex_match(line, m, kStep)) {
+      if (std::stod(m[1].str()) > 1.0 / rate_hz) continue;
+    } else if (std::regex_match(line, m, kLimits)) {
+      limits = true;
+      if (mode.saturation) line = "limits: {saturation: " + std::string(mode.saturation) + ", " + m[1].str();
+    } else if (line.rfind("limits:", 0) == 0) {
+      throw std::runtime_error(file.string() + ": the study needs `limits: {...}` in flow style");
+    }
+    out << line << '\n';
+  }
+  if (!rate) out << "rate: " << Fixed(rate_hz, 0) << '\n';
+  if (!limits && mode.saturation) out << "limits: {saturation: " << mode.saturation << "}\n";
+  if (mode.guard) out << "guard: " << mode.guard << '\n';
+  return "# Saturation study of `swarm report`: " + file.filename().string() + " at " +
+         Fixed(rate_hz, 0) + " Hz, mode " + mode.tag + ". Generated, do not edit.\n" + out.str();
+}
+
 std::string JsonString(const std::string& s) {
   std::string o = "\"";
   for (char c : s) {
@@ -165,6 +221,10 @@ void WriteManifest(const fs::path& path, const ReportOptions& o, const fs::path&
     if (r.group == "sweep") {
       j << ", \"side\": " << Fixed(r.side_m, 4) << ", \"controller\": " << JsonString(r.controller)
         << ", \"alpha_bar\": " << Fixed(r.alpha_bar, 3);
+    }
+    if (r.group == "study") {
+      j << ", \"study_scenario\": " << JsonString(r.scenario_name)
+        << ", \"rate\": " << Fixed(r.rate_hz, 0) << ", \"mode\": " << JsonString(r.mode);
     }
     j << "}" << (i + 1 < jobs.size() ? "," : "") << "\n";
   }
@@ -227,15 +287,44 @@ std::vector<Job> PlanJobs(const ReportOptions& o, const fs::path& out, const fs:
       jobs.push_back(j);
     }
   }
+
+  fs::create_directories(out / "study");
+  for (const fs::path& file : shipped) {
+    const std::string stem = file.stem().string();
+    if (o.quick && std::find(kQuickStudyScenarios.begin(), kQuickStudyScenarios.end(), stem) ==
+                       kQuickStudyScenarios.end()) {
+      continue;
+    }
+    std::string text = ReadText(file);
+    if (o.quick) text = CapDuration(text, kQuickShippedDuration, file);
+    for (double rate : {100.0, 1000.0}) {
+      for (const StudyMode& mode : kStudyModes) {
+        Job j;
+        j.name = stem + "_" + Fixed(rate, 0) + "hz_" + mode.tag;
+        j.group = "study";
+        j.scenario = out / "study" / (j.name + ".yaml");
+        j.source = file;
+        j.out = out / "study" / "runs" / j.name;
+        j.scenario_name = stem;
+        j.rate_hz = rate;
+        j.mode = mode.tag;
+        WriteText(j.scenario, StudyYaml(text, j.name, rate, mode, file));
+        jobs.push_back(j);
+      }
+    }
+  }
   return jobs;
 }
 
 std::vector<std::string> RunnerArgv(const ReportOptions& o, const Job& j, int domain) {
   const std::string exe = SelfExe().string();
-  if (o.runner == "sim")
+  // The study runs in-process whatever the runner: the distributed processes refuse common
+  // saturation and the guard until Connectivity(k) carries the step factor.
+  if (o.runner == "sim" || j.group == "study") {
     return {exe, "sim", j.scenario.string(), "--out", j.out.string(), "--quiet"};
-  return {exe,          "run",      j.scenario.string(),   "--out", j.out.string(),
-          "--lockstep", "--domain", std::to_string(domain)};
+  }
+  return {exe, "run", j.scenario.string(), "--out", j.out.string(), "--lockstep", "--domain",
+          std::to_string(domain)};
 }
 
 // Runs every job, at most o.jobs at a time; false when interrupted.
@@ -299,7 +388,7 @@ int RunReport(const ReportOptions& o) {
   const fs::path out = fs::absolute(o.out_dir).lexically_normal();
   fs::create_directories(out);
   // Only what this command writes is replaced; anything else in DIR stays.
-  for (const char* sub : {"runs", "sweep", "quick-scenarios"}) fs::remove_all(out / sub);
+  for (const char* sub : {"runs", "sweep", "study", "quick-scenarios"}) fs::remove_all(out / sub);
 
   CatchInterrupts();
   std::vector<Job> jobs = PlanJobs(o, out, scen_dir);
@@ -342,17 +431,19 @@ int RunReport(const ReportOptions& o) {
 CommandMain AddReportCommand(CLI::App& app) {
   auto opt = std::make_shared<ReportOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "report",
-      "Reproduce the paper: run every shipped scenario and the formation sweep, draw "
-      "the figures and write DIR/README.md with the claims table.");
-  cmd->add_option("--out", opt->out_dir, "Output directory (runs/, sweep/, PNGs, README.md)")
+      "report", "Reproduce the paper: run every shipped scenario, the formation sweep and the "
+                "saturation study, draw the figures and write DIR/README.md with the claims "
+                "table.");
+  cmd->add_option("--out", opt->out_dir,
+                  "Output directory (runs/, sweep/, study/, PNGs, README.md)")
       ->capture_default_str();
   cmd->add_option("--runner", opt->runner,
                   "run: `swarm run --lockstep` (separate DDS processes); sim: in-process")
       ->check(CLI::IsMember({"run", "sim"}))
       ->capture_default_str();
   cmd->add_flag("--quick", opt->quick,
-                "Short runs: shipped scenarios capped at 5 s, sweep sides 0.5, 1.5, 3.0 for 10 s");
+                "Short runs: shipped scenarios capped at 5 s, sweep sides 0.5, 1.5, 3.0 for 10 s, "
+                "saturation study on disconnected_goals, remark2_offset and far_goals for 5 s");
   cmd->add_option("--domain-base", opt->domain_base,
                   "First DDS domain id (run k uses base + k) for --runner run")
       ->check(CLI::Range(0, 232))

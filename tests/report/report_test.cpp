@@ -23,10 +23,9 @@ using testing::ReadText;
 using testing::RunCommand;
 using testing::TestDir;
 
-const std::vector<std::string> kShipped = {"crossing",           "disconnected_goals",
-                                           "experiment1",        "experiment2",
-                                           "experiment3",        "experiment4",
-                                           "motivating_bounded", "motivating_lambda2"};
+const std::vector<std::string> kShipped = {
+    "crossing",    "disconnected_goals", "experiment1",        "experiment2",        "experiment3",
+    "experiment4", "far_goals",          "motivating_bounded", "motivating_lambda2", "remark2_offset"};
 
 // What the page must say the commit is: git's short hash (maybe -dirty), or "unknown".
 std::string ExpectedCommitPrefix() {
@@ -59,6 +58,14 @@ TEST(SwarmReport, QuickSimWritesFiguresAndClaimsTable) {
     EXPECT_GT(fs::file_size(out / png), 1000u) << png;
   }
   EXPECT_TRUE(fs::exists(out / "sweep" / "sweep_s1.50_bounded_ab20.yaml"));
+  // --quick: the saturation study on its three cases, both rates, four modes.
+  for (const char* name : {"disconnected_goals", "remark2_offset", "far_goals"}) {
+    for (const char* run : {"_100hz_per_robot", "_1000hz_common_descent"}) {
+      EXPECT_TRUE(fs::exists(out / "study" / "runs" / (name + std::string(run)) / "summary.json"))
+          << name << run;
+    }
+  }
+  EXPECT_FALSE(fs::exists(out / "study" / "experiment1_100hz_per_robot.yaml"));
 
   const std::string page = ReadText(out / "README.md");
   ASSERT_FALSE(page.empty());
@@ -88,7 +95,8 @@ TEST(SwarmReport, QuickSimWritesFiguresAndClaimsTable) {
     EXPECT_TRUE(std::regex_search(measured, std::regex("[0-9]"))) << "no number: " << line;
     EXPECT_EQ(measured.find("missing"), std::string::npos) << line;
   }
-  EXPECT_EQ(rows, 9) << page;
+  EXPECT_EQ(rows, 15) << page;
+  EXPECT_NE(page.find("## Saturation and the guard"), std::string::npos);
   fs::remove_all(out);
 }
 
