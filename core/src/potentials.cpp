@@ -1,5 +1,6 @@
 #include "swarm/core/potentials.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -19,7 +20,14 @@ struct Barrier {
 Barrier ConnectivityBarrier(double log_det_m, const ConnectivityParams& params) {
   assert(params.alpha >= 0.0 && params.alpha < params.alpha_bar);
   const double log_q = log_det_m - std::log(params.alpha_bar);
-  const double s = log_q >= 0.0 ? 1.0 : std::exp(2.0 * log_q);
+  // A connected graph with D / alpha_bar below ~1e-154 makes s underflow to 0, which with
+  // alpha = 0 would read as "D <= alpha"; the smallest positive s keeps it on the barrier's
+  // side, where beta and Vc overflow to their infinite limits.
+  constexpr double kSmallestS = std::numeric_limits<double>::denorm_min();
+  const double s = log_q >= 0.0 ? 1.0
+                   : log_det_m == -std::numeric_limits<double>::infinity()
+                       ? 0.0
+                       : std::max(std::exp(2.0 * log_q), kSmallestS);
   const double ratio = params.alpha / params.alpha_bar;
   return {s, ratio * ratio};
 }

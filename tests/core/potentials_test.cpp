@@ -72,6 +72,12 @@ TEST(Connectivity, BetaBlowsUpAsDApproachesAlpha) {
   const ConnectivityParams p0{0.0, 1.0};
   EXPECT_LT(Beta(std::log(1e-6), p0), -1e11);
   EXPECT_LT(Beta(std::log(1e-100), p0), -1e199);
+  // Below ~1e-77 beta overflows; below ~1e-154 (D / alpha_bar)^2 underflows too: still the
+  // barrier at its limit, never "D <= alpha" while the graph is connected.
+  for (double log_d : {std::log(1e-80), std::log(1e-200), -5000.0}) {
+    EXPECT_EQ(Beta(log_d, p0), -std::numeric_limits<double>::infinity()) << log_d;
+    EXPECT_EQ(ConnectivityPotential(log_d, p0), std::numeric_limits<double>::infinity()) << log_d;
+  }
 }
 
 TEST(Connectivity, BetaAndVcMatchThePaperFormulaDirectly) {

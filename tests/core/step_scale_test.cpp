@@ -83,9 +83,12 @@ TEST(ScaleCommand, ScalesControlledRobotsKeepsScriptsAndInfinities) {
   const Command c = ScaleCommand(s, 0, Uni(0.4, -2.0), 0.25);
   EXPECT_EQ(c.v_mps, 0.1);
   EXPECT_EQ(c.omega_radps, -0.5);
-  const Command inf = ScaleCommand(s, 0, SI(kInf, 2.0), 0.0);
-  EXPECT_EQ(inf.vx_mps, kInf);  // 0 * inf would be NaN; the actuators clip it to v_max
-  EXPECT_EQ(inf.vy_mps, 0.0);
+  const Command inf = ScaleCommand(s, 0, SI(kInf, 2.0), 0.5);
+  EXPECT_EQ(inf.vx_mps, kInf);  // the actuators clip it to v_max
+  EXPECT_EQ(inf.vy_mps, 1.0);
+  const Command stop = ScaleCommand(s, 0, SI(kInf, 2.0), 0.0);
+  EXPECT_EQ(stop.vx_mps, 0.0);  // 0 * inf would be NaN: factor 0 stands still
+  EXPECT_EQ(stop.vy_mps, 0.0);
   s.robots[1].script = ScriptedMotion{0.3, 0.25};
   const Command script = ScaleCommand(s, 1, Uni(0.3, 0.25), 0.0);
   EXPECT_EQ(script.v_mps, 0.3);
@@ -204,6 +207,27 @@ TEST(ComputeStepScale, GuardShortensAStepThatWouldDisconnect) {
   }
 }
 
+// Without limits, near rho2 the barrier asks for speeds of 1e20 m/s and more; a step of a
+// nanometre is still safe, and the guard finds it instead of freezing the swarm.
+TEST(ComputeStepScale, GuardFindsAStepForAstronomicalCommands) {
+  Scenario s = Line(RobotModel::kSingleIntegrator, {0.0, 2.26}, {-50.0, 50.0});
+  s.limits = ActuatorLimits{};
+  s.guard.enabled = true;
+  const SwarmState st = InitialState(s);
+  const Positions x = PositionsOf(st.poses);
+  const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
+  const Command raw = RobotCommand(s, 0, st.poses, x, terms);
+  ASSERT_GT(std::abs(raw.vx_mps), 1e20);
+  const StepScale scale = ComputeStepScale(s, st.poses, terms);
+  EXPECT_TRUE(scale.feasible);
+  EXPECT_GT(scale.guard, 0.0);
+  EXPECT_GT(scale.shortenings, 60);
+  const TickPrediction next = PredictTick(
+      s, st.poses, {raw, RobotCommand(s, 1, st.poses, x, terms)}, scale.Factor());
+  EXPECT_GT(next.max_travel_m, kMinGuardTravelM);
+  EXPECT_GT(next.min_log_det_m, LogDetOf(s, st.poses)) << "the barrier pulls the pair together";
+}
+
 TEST(ComputeStepScale, GuardKeepsTheMargin) {
   Scenario s = Line(RobotModel::kSingleIntegrator, {0.0, 1.7}, {-50.0, 50.0});
   s.controller.gains.kc = 0.0;
@@ -254,14 +278,15 @@ TEST(ComputeStepScale, ScriptedRobotsCanMakeItInfeasible) {
   s.robots[1].goal_m.reset();
   s.robots[1].script = ScriptedMotion{20.0, 0.0};  // 0.2 m a tick: past rho2 = 2.3 m
   s.limits = ActuatorLimits{};
+  s.controller.gains.kc = 0.0;  // robot 0 has no reason to follow
   s.guard.enabled = true;
   const SwarmState st = InitialState(s);
   const StepScale scale =
       ComputeStepScale(s, st.poses, ComputeConnectivityTerms(PositionsOf(st.poses), s.controller));
   EXPECT_FALSE(scale.feasible);
   EXPECT_EQ(scale.guard, 0.0);
-  EXPECT_EQ(scale.shortenings, kMaxGuardHalvings + 1);
-  EXPECT_EQ(scale.connectivity_shortenings, kMaxGuardHalvings + 1);
+  EXPECT_EQ(scale.shortenings, 1) << "robot 0 has nothing to shorten: straight to a zero step";
+  EXPECT_EQ(scale.connectivity_shortenings, 1);
 }
 
 // SwarmPotential is the V whose gradient the controller follows, for both connectivity laws.

@@ -89,14 +89,14 @@ TEST(SummaryBuilder, CountsTheStepFactor) {
     TickRecord r = Row(s, k, {SI(0.0, 0.0), SI(0.0, 0.0), SI(0.0, 0.0)});
     if (k < 30) r.step.saturation = 0.5;
     if (k % 10 == 0) r.step = {0.5, 0.125, 3, 2, true};
-    if (k == 50) r.step = {1.0, 0.0, kMaxGuardHalvings + 1, kMaxGuardHalvings + 1, false};
+    if (k == 50) r.step = {1.0, 0.0, 40, 40, false};
     b.Add(r);
   }
   const Summary sum = b.Finish();
   EXPECT_EQ(sum.saturated_ticks, 30 + 6);  // ticks 0-29 and 30, 40, 60, 70, 80, 90
   EXPECT_EQ(sum.guard_shortened_ticks, 10);
   EXPECT_EQ(sum.guard_connectivity_ticks, 10);
-  EXPECT_EQ(sum.guard_shortenings, 9 * 3 + kMaxGuardHalvings + 1);
+  EXPECT_EQ(sum.guard_shortenings, 9 * 3 + 40);
   EXPECT_EQ(sum.guard_infeasible_ticks, 1);
   EXPECT_EQ(sum.min_step_factor, 0.0);
 

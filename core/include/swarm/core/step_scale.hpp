@@ -39,16 +39,18 @@ struct GuardParams {
   bool descent = false;
 };
 
-/// Halvings the guard tries before it stops the controlled robots outright (factor 0):
-/// 2^-30 of a tick is below a nanometre at any speed the limits allow.
-inline constexpr int kMaxGuardHalvings = 30;
+/// The guard halves the step until it is safe or no controlled robot would travel this far in
+/// the tick (metres); then it stops them (factor 0). Far below any physical step, far above the
+/// rounding of positions: without limits a raw command near the barrier can be 1e40 m/s, and the
+/// safe step still a millimetre.
+inline constexpr double kMinGuardTravelM = 1e-12;
 
 /// One tick's swarm-wide factor on the controlled robots' raw commands, and why.
 struct StepScale {
   /// s of common saturation, min(1, min_i limit / |raw_i|) over the controlled robots (both v
   /// and omega for unicycles); 1 with per-robot saturation.
   double saturation = 1.0;
-  /// The guard's backtracking factor: 2^-shortenings, or 0 when the halvings ran out.
+  /// The guard's backtracking factor: 2^-shortenings, or 0 when no step long enough was safe.
   double guard = 1.0;
   int shortenings = 0;  ///< Halvings the guard made this tick (for D and for descent).
   int connectivity_shortenings = 0;  ///< Of those, halvings a predicted D at the floor forced.
@@ -63,18 +65,24 @@ struct StepScale {
 /// s of common saturation for these raw commands (index k = robot k; scripted robots are not
 /// scaled and do not count). Single integrators: min(1, min_k v_max / |(vx, vy)_k|); unicycles:
 /// min(1, min_k v_max / |v_k|, min_k omega_max / |omega_k|), so scaling keeps each robot's turn
-/// radius v / omega. 0 when some command is infinite (its robot then moves at its limit alone).
+/// radius v / omega. 0 when some command is infinite (a barrier at its numerical limit): the
+/// swarm then stands still for the tick, where per-robot clipping would send that robot at full
+/// speed.
 double CommonSaturation(const Scenario& scenario, const std::vector<Command>& raw);
 
 /// Robot k's command as sent to its actuators: a scripted robot's raw command unchanged, a
-/// controlled robot's multiplied by factor (non-finite components are kept: factor * inf would be
-/// NaN at factor 0). Factor 1 returns the raw command bit for bit.
+/// controlled robot's multiplied by factor. Factor 1 returns the raw command bit for bit, factor
+/// 0 a zero command (the robot stands still); in between, non-finite components are kept (the
+/// actuators take them to full speed in their direction).
 Command ScaleCommand(const Scenario& scenario, int k, const Command& raw, double factor);
 
 /// One tick of the world as the guard predicts it.
 struct TickPrediction {
   std::vector<Pose2> end;      ///< The poses at the next tick.
   double min_log_det_m = 0.0;  ///< Smallest log D over the sub-steps; -inf if one disconnects.
+  /// Farthest a controlled robot travels in the tick: actuated speed |(vx, vy)| or |v| times the
+  /// tick period, metres.
+  double max_travel_m = 0.0;
 };
 
 /// Integrates one tick from `poses` with the raw commands scaled by `factor` exactly as the
@@ -93,11 +101,12 @@ double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses)
 /// command (RobotCommand), common saturation if the scenario asks for it, then the guard if
 /// enabled. Above the guard's floor alpha + margin a step is safe when D stays above the floor at
 /// every sub-step; at or below it (a start inside the margin, connectivity already lost) when D
-/// does not fall further; with `descent` also when it does not raise V (see GuardParams).
-/// Halves the guard factor until the step is safe, at most kMaxGuardHalvings times, then tries 0
-/// (feasible = false if that fails too: only scripted robots or non-finite commands, which the
-/// factor cannot slow, can make a zero step unsafe). Per-robot saturation without the guard
-/// returns StepScale{} without computing anything.
+/// does not fall further; for the bounded law also when it keeps beta finite (it overflows for
+/// D / alpha_bar below ~1e-77 with alpha = 0); with `descent` also when it does not raise V.
+/// Halves the guard factor until the step is safe, or until no controlled robot would travel
+/// kMinGuardTravelM, then tries 0 (feasible = false if that fails too: only scripted robots or
+/// non-finite commands, which the factor cannot slow, can make a zero step unsafe). Per-robot
+/// saturation without the guard returns StepScale{} without computing anything.
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
                            const ConnectivityTerms& terms);
 
