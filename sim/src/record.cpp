@@ -145,7 +145,9 @@ void SummaryBuilder::AddStepAndTail(const TickRecord& record) {
   for (std::size_t k = 0; k < n; ++k) {
     if (scenario_->robots[k].script) continue;
     const Eigen::Vector2d u = WorldVelocity(record.applied[k], record.poses[k], scenario_->model);
-    row.max_speed_mps = std::max(row.max_speed_mps, u.norm());
+    // A robot without a finite velocity (a run that diverged) has not settled.
+    const double speed = u.norm();
+    row.max_speed_mps = std::isnan(speed) ? kInf : std::max(row.max_speed_mps, speed);
     if (have_last) row.mean_change_mps += (u - last_velocity_[k]).norm();
     limited |= AtLimit(record.applied[k], scenario_->model, scenario_->limits);
     last_velocity_[k] = u;

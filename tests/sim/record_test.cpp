@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "swarm/sim/record.hpp"
@@ -64,6 +65,16 @@ TEST(SummaryBuilder, ChatterAndSettledOverTheLastTenPercent) {
       EXPECT_DOUBLE_EQ(sum.chatter_mps, 0.25 / 9.0);
     }
   }
+}
+
+TEST(SummaryBuilder, ADivergedRunHasNotSettled) {
+  const Scenario s = Three(RobotModel::kSingleIntegrator);
+  SummaryBuilder b(s);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::int64_t k = 0; k < 100; ++k) {
+    b.Add(Row(s, k, {SI(k < 95 ? 0.0 : nan, 0.0), SI(0.0, 0.0), SI(0.3, 0.0)}));
+  }
+  EXPECT_FALSE(b.Finish().settled);
 }
 
 TEST(SummaryBuilder, UnicycleVelocityIsInTheWorldFrame) {
