@@ -37,6 +37,7 @@ STUDY_CENTROID = ["remark2_offset", "far_goals"]
 STUDY_SETTLE = ["disconnected_goals", "remark2_offset", "far_goals"]
 STUDY_MODES = [("per_robot", "per-robot"), ("per_robot_guard", "per-robot + guard"),
                ("common_guard", "common + guard"), ("common_descent", "common + guard + descent")]
+STUDY_UNLIMITED = [("unlimited", "no limits"), ("unlimited_guard", "no limits + guard")]
 
 
 # ----------------------------------------------------------------------------- inputs
@@ -308,8 +309,11 @@ def study_claims(study_runs):
     by = {(r.entry["study_scenario"], int(r.entry["rate"]), r.entry["mode"]): r for r in study_runs}
 
     text = ("With the discrete connectivity guard (issue 16) D > α at every tick: λ2 > 0 and no "
-            "infeasible tick in every study run with the guard on, at 100 Hz and 1 kHz")
-    guarded = [r for r in study_runs if r.entry["mode"] != "per_robot"]
+            "infeasible tick in every study run with the guard on, at 100 Hz and 1 kHz, with "
+            "and without speed limits")
+    guarded = [r for r in study_runs if r.entry["mode"] not in ("per_robot", "unlimited")]
+    unguarded = [r for r in study_runs if r.entry["mode"] == "unlimited"]
+    lost = [r for r in unguarded if r.summary is not None and r.value("disconnected_ticks") > 0]
     gone = [r.name for r in guarded if r.summary is None]
     if not guarded or gone:
         out.append(Claim(text, "missing: " + (", ".join(gone) or "study") + " (run failed)", False))
@@ -321,7 +325,9 @@ def study_claims(study_runs):
         out.append(Claim(text, f"{len(guarded)} guarded runs: min λ2 {fmt(low)}, disconnected ticks "
                          f"{disc}, infeasible ticks {infeasible}; D forced a shortening on "
                          f"{sum(r.value('guard_connectivity_ticks') for r in acted)} ticks of "
-                         f"{len(acted)} runs", disc == 0 and infeasible == 0 and low > 0))
+                         f"{len(acted)} runs; without limits and guard {len(lost)} of "
+                         f"{len(unguarded)} runs lost connectivity",
+                         disc == 0 and infeasible == 0 and low > 0))
 
     def per_case(names, rate, mode, key):
         runs = [by.get((n, rate, mode)) for n in names]
@@ -510,23 +516,25 @@ def display_path(path, source_dir, out_dir):
     return real
 
 
-def study_table(study_runs):
+def study_table(study_runs, modes):
     """Markdown rows of the saturation study: one row per scenario and rate, one cell per mode."""
     by = {(r.entry["study_scenario"], int(r.entry["rate"]), r.entry["mode"]): r for r in study_runs}
     keys = sorted({(r.entry["study_scenario"], int(r.entry["rate"])) for r in study_runs})
-    L = ["| scenario | rate [Hz] | " + " | ".join(label for _, label in STUDY_MODES) + " |",
-         "|---|---|" + "---|" * len(STUDY_MODES)]
+    L = ["| scenario | rate [Hz] | " + " | ".join(label for _, label in modes) + " |",
+         "|---|---|" + "---|" * len(modes)]
     for name, rate in keys:
         cells = []
-        for mode, _ in STUDY_MODES:
+        for mode, _ in modes:
             r = by.get((name, rate, mode))
             if r is None or r.summary is None:
                 cells.append("failed")
                 continue
             v = r.value
             settled = "yes" if v("settled") else "**no**"
+            lost = f" / **lost {v('disconnected_ticks')} ticks**" if v("disconnected_ticks") else ""
             cells.append(f"{fmt(v('centroid_error'))} / {settled} / {fmt(v('chatter'))} / "
-                         f"{fmt(v('guard_connectivity_ticks'))} ({fmt(v('guard_shortened_ticks'))})")
+                         f"{fmt(v('guard_connectivity_ticks'))} ({fmt(v('guard_shortened_ticks'))})"
+                         + lost)
         L.append(f"| {name} | {rate} | " + " | ".join(cells) + " |")
     return L
 
@@ -635,13 +643,19 @@ def page(manifest, runs, shipped, sweep_runs, study_runs, claim_rows, figures, c
              "(issue 16; docs/controllers.md): per-robot clipping (the default), the same with the "
              "discrete connectivity guard (`guard: {}`), common saturation with the guard "
              "(`limits: {saturation: common}`), and that with the guard's descent condition "
-             "(`guard: {descent: true}`). Always run in-process (`swarm sim`): the distributed "
+             "(`guard: {descent: true}`); then without limits, with and without the guard. "
+             "Always run in-process (`swarm sim`): the distributed "
              "processes do not apply the factor yet. Scenario files: `study/*.yaml`.")
     L.append("")
     L.append("Each cell: centroid error [m] / settled / chatter [m/s] / ticks the guard shortened "
-             "for D (all shortened ticks).")
+             "for D (all shortened ticks), and the ticks with λ2 ≤ 0 where connectivity was lost.")
     L.append("")
-    L.extend(study_table(study_runs))
+    L.extend(study_table(study_runs, STUDY_MODES))
+    L.append("")
+    L.append("The same without the scenario's speed limits (a 100 Hz step can then jump the "
+             "barrier; the guard's job):")
+    L.append("")
+    L.extend(study_table(study_runs, STUDY_UNLIMITED))
     L.append("")
 
     L.append("## Runs")

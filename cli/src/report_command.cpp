@@ -137,23 +137,27 @@ std::string SweepYaml(const std::string& name, double side, const std::string& c
 }
 
 // The saturation study (docs/controllers.md, "Saturation and the guard"): every shipped scenario
-// at 100 Hz and 1 kHz under four ways of meeting the limits.
+// at 100 Hz and 1 kHz under four ways of meeting the limits, and without limits (with and
+// without the guard).
 struct StudyMode {
   const char* tag;
   const char* saturation;  // limits.saturation, or nullptr for the default
   const char* guard;       // the guard map, or nullptr for none
+  bool unlimited;          // the file's limits dropped
 };
-constexpr StudyMode kStudyModes[] = {{"per_robot", nullptr, nullptr},
-                                     {"per_robot_guard", nullptr, "{}"},
-                                     {"common_guard", "common", "{}"},
-                                     {"common_descent", "common", "{descent: true}"}};
+constexpr StudyMode kStudyModes[] = {{"per_robot", nullptr, nullptr, false},
+                                     {"per_robot_guard", nullptr, "{}", false},
+                                     {"common_guard", "common", "{}", false},
+                                     {"common_descent", "common", "{descent: true}", false},
+                                     {"unlimited", nullptr, nullptr, true},
+                                     {"unlimited_guard", nullptr, "{}", true}};
 // The cases --quick keeps: far or far-apart goals, where the modes differ.
 const std::vector<std::string> kQuickStudyScenarios = {"disconnected_goals", "remark2_offset",
                                                        "far_goals"};
 
 // A copy of a shipped scenario (flow-style `limits: {...}` or none, as every shipped file has)
-// renamed, at another rate and with the mode's saturation and guard. An integration step longer
-// than the new tick period is dropped (one sub-step a tick).
+// renamed, at another rate and with the mode's saturation, guard and limits. An integration step
+// longer than the new tick period is dropped (one sub-step a tick).
 std::string StudyYaml(const std::string& yaml, const std::string& name, double rate_hz,
                       const StudyMode& mode, const fs::path& file) {
   static const std::regex kName(R"(^name:.*$)");
@@ -175,6 +179,7 @@ std::string StudyYaml(const std::string& yaml, const std::string& name, double r
       if (std::stod(m[1].str()) > 1.0 / rate_hz) continue;
     } else if (std::regex_match(line, m, kLimits)) {
       limits = true;
+      if (mode.unlimited) continue;
       if (mode.saturation) line = "limits: {saturation: " + std::string(mode.saturation) + ", " + m[1].str();
     } else if (line.rfind("limits:", 0) == 0) {
       throw std::runtime_error(file.string() + ": the study needs `limits: {...}` in flow style");
