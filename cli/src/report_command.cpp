@@ -145,12 +145,10 @@ struct StudyMode {
   const char* guard;       // the guard map, or nullptr for none
   bool unlimited;          // the file's limits dropped
 };
-constexpr StudyMode kStudyModes[] = {{"per_robot", nullptr, nullptr, false},
-                                     {"per_robot_guard", nullptr, "{}", false},
-                                     {"common_guard", "common", "{}", false},
-                                     {"common_descent", "common", "{descent: true}", false},
-                                     {"unlimited", nullptr, nullptr, true},
-                                     {"unlimited_guard", nullptr, "{}", true}};
+constexpr StudyMode kStudyModes[] = {
+    {"per_robot", nullptr, nullptr, false},  {"per_robot_guard", nullptr, "{}", false},
+    {"common_guard", "common", "{}", false}, {"common_descent", "common", "{descent: true}", false},
+    {"unlimited", nullptr, nullptr, true},   {"unlimited_guard", nullptr, "{}", true}};
 // The cases --quick keeps: far or far-apart goals, where the modes differ.
 const std::vector<std::string> kQuickStudyScenarios = {"disconnected_goals", "remark2_offset",
                                                        "far_goals"};
@@ -180,7 +178,8 @@ std::string StudyYaml(const std::string& yaml, const std::string& name, double r
     } else if (std::regex_match(line, m, kLimits)) {
       limits = true;
       if (mode.unlimited) continue;
-      if (mode.saturation) line = "limits: {saturation: " + std::string(mode.saturation) + ", " + m[1].str();
+      if (mode.saturation)
+        line = "limits: {saturation: " + std::string(mode.saturation) + ", " + m[1].str();
     } else if (line.rfind("limits:", 0) == 0) {
       throw std::runtime_error(file.string() + ": the study needs `limits: {...}` in flow style");
     }
@@ -436,9 +435,10 @@ int RunReport(const ReportOptions& o) {
 CommandMain AddReportCommand(CLI::App& app) {
   auto opt = std::make_shared<ReportOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "report", "Reproduce the paper: run every shipped scenario, the formation sweep and the "
-                "saturation study, draw the figures and write DIR/README.md with the claims "
-                "table.");
+      "report",
+      "Reproduce the paper: run every shipped scenario, the formation sweep and the "
+      "saturation study, draw the figures and write DIR/README.md with the claims "
+      "table.");
   cmd->add_option("--out", opt->out_dir,
                   "Output directory (runs/, sweep/, study/, PNGs, README.md)")
       ->capture_default_str();

@@ -94,7 +94,8 @@ std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Comma
                                SwarmState& state) {
   assert(commands.size() == state.poses.size());
   std::vector<Command> applied = ActuatedCommands(scenario, commands);
-  for (int s = 0; s < scenario.SubstepsPerTick(); ++s) AdvanceSubstep(scenario, applied, state.poses);
+  for (int s = 0; s < scenario.SubstepsPerTick(); ++s)
+    AdvanceSubstep(scenario, applied, state.poses);
   ++state.tick;
   return applied;
 }

@@ -19,9 +19,7 @@ void Fit(double value, double limit, double& s) {
 
 // factor * value, except that a non-finite request stays one (0 < factor < 1): the actuators
 // take it to full speed in its direction.
-double Scaled(double value, double factor) {
-  return std::isfinite(value) ? factor * value : value;
-}
+double Scaled(double value, double factor) { return std::isfinite(value) ? factor * value : value; }
 
 double LogDetOf(const std::vector<Pose2>& poses, const BumpParams& bump) {
   return LogDetM(Laplacian(PositionsOf(poses), bump));
@@ -107,7 +105,9 @@ StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& p
   for (std::size_t k = 0; k < poses.size(); ++k) {
     raw[k] = RobotCommand(scenario, static_cast<int>(k), poses, x, terms);
   }
-  if (scenario.saturation == SaturationMode::kCommon) out.saturation = CommonSaturation(scenario, raw);
+  if (scenario.saturation == SaturationMode::kCommon) {
+    out.saturation = CommonSaturation(scenario, raw);
+  }
   if (!scenario.guard.enabled) return out;
 
   const ConnectivityParams& band = scenario.controller.connectivity;
@@ -124,8 +124,8 @@ StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& p
     return bounded && beta_finite_now && !std::isfinite(Beta(lowest, band));
   };
   // V if the controlled robots stood still (scripted ones still move).
-  const double v_still =
-      scenario.guard.descent ? SwarmPotential(scenario, PredictTick(scenario, poses, raw, 0.0).end)
+  const double v_still = scenario.guard.descent
+                             ? SwarmPotential(scenario, PredictTick(scenario, poses, raw, 0.0).end)
                              : 0.0;
   enum class Verdict { kSafe, kCrossesFloor, kRaisesPotential };
   for (;;) {

@@ -126,8 +126,8 @@ void ParseLimits(const Reader& reader, const Map& top, Scenario& s, const Nodes&
       top.Optional("limits"), "limits",
       {"v_max", "omega_max", "dead_zone_v", "dead_zone_omega", "saturation"}, nodes.root);
   if (limits.Has("saturation")) {
-    const std::string mode = reader.OneOf(limits.Optional("saturation"),
-                                          limits.Child("saturation"), {"per_robot", "common"});
+    const std::string mode = reader.OneOf(limits.Optional("saturation"), limits.Child("saturation"),
+                                          {"per_robot", "common"});
     s.saturation = mode == "common" ? SaturationMode::kCommon : SaturationMode::kPerRobot;
   }
   const auto limit_pair = [&](const char* max_key, const char* dead_key, double& max_out,
@@ -153,15 +153,18 @@ void ParseLimits(const Reader& reader, const Map& top, Scenario& s, const Nodes&
 /// the connectivity term still pushes D up.
 void ParseGuard(const Reader& reader, const Map& top, Scenario& s, const Nodes& nodes) {
   if (!top.Has("guard")) return;
-  const Map guard = reader.Fields(top.Optional("guard"), "guard", {"margin", "descent"}, nodes.root);
+  const Map guard =
+      reader.Fields(top.Optional("guard"), "guard", {"margin", "descent"}, nodes.root);
   s.guard.enabled = true;
   if (const auto margin = ReadOptionalValue(reader, guard, "margin")) {
     RequireAtLeast(reader, *margin, 0.0);
     const ConnectivityParams& band = s.controller.connectivity;
     if (!(band.alpha + margin->x < band.alpha_bar)) {
       reader.Fail(margin->node, margin->field, Render(margin->node),
-                  "alpha (" + Render(nodes.alpha.node) + ") + margin must be smaller than "
-                  "alpha_bar (" + Render(nodes.alpha_bar.node) + ")");
+                  "alpha (" + Render(nodes.alpha.node) +
+                      ") + margin must be smaller than "
+                      "alpha_bar (" +
+                      Render(nodes.alpha_bar.node) + ")");
     }
     s.guard.margin = margin->x;
   }

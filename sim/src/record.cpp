@@ -91,7 +91,8 @@ void CsvLogWriter::Close() {
 SummaryBuilder::SummaryBuilder(const Scenario& scenario)
     : scenario_(&scenario),
       tail_length_(std::max<std::size_t>(
-          2, static_cast<std::size_t>(std::ceil(0.1 * static_cast<double>(scenario.TickCount() + 1))))) {
+          2, static_cast<std::size_t>(
+                 std::ceil(0.1 * static_cast<double>(scenario.TickCount() + 1))))) {
   s_.min_lambda2 = kInf;
   s_.min_log_det_m = kInf;
   s_.min_pair_distance_m = kInf;
@@ -240,7 +241,7 @@ std::string SummaryJson(const Summary& s, const Scenario& scenario) {
   j["saturation"] = scenario.saturation == SaturationMode::kCommon ? "common" : "per_robot";
   j["guard"] = scenario.guard.enabled ? nlohmann::json{{"margin", scenario.guard.margin},
                                                        {"descent", scenario.guard.descent}}
-                                     : nullptr;
+                                      : nullptr;
   j["saturated_ticks"] = s.saturated_ticks;
   j["limited_ticks"] = s.limited_ticks;
   j["guard_shortenings"] = s.guard_shortenings;

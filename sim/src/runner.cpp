@@ -15,8 +15,8 @@ Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progr
     // The coordinator's swarm-wide factor, then each agent's own command scaled by it.
     const StepScale scale = ComputeStepScale(scenario, state.poses, terms);
     for (int i = 0; i < n; ++i) {
-      commands[i] =
-          ScaleCommand(scenario, i, RobotCommand(scenario, i, state.poses, x, terms), scale.Factor());
+      commands[i] = ScaleCommand(scenario, i, RobotCommand(scenario, i, state.poses, x, terms),
+                                 scale.Factor());
     }
 
     const Diagnostics diag = Diagnose(x, scenario.controller.bump);

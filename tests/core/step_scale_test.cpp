@@ -222,8 +222,8 @@ TEST(ComputeStepScale, GuardFindsAStepForAstronomicalCommands) {
   EXPECT_TRUE(scale.feasible);
   EXPECT_GT(scale.guard, 0.0);
   EXPECT_GT(scale.shortenings, 60);
-  const TickPrediction next = PredictTick(
-      s, st.poses, {raw, RobotCommand(s, 1, st.poses, x, terms)}, scale.Factor());
+  const TickPrediction next =
+      PredictTick(s, st.poses, {raw, RobotCommand(s, 1, st.poses, x, terms)}, scale.Factor());
   EXPECT_GT(next.max_travel_m, kMinGuardTravelM);
   EXPECT_GT(next.min_log_det_m, LogDetOf(s, st.poses)) << "the barrier pulls the pair together";
 }
@@ -294,8 +294,8 @@ TEST(SwarmPotential, GradientIsPotentialGradient) {
   std::mt19937 rng(3);
   for (ConnectivityLaw law : {ConnectivityLaw::kBounded, ConnectivityLaw::kLambda2Max}) {
     for (int trial = 0; trial < 20; ++trial) {
-      const Positions x = test::RandomConnectedConfig(rng, 5, test::kTableOne,
-                                                      {0.05, 0.6, 0.5, 0.05});
+      const Positions x =
+          test::RandomConnectedConfig(rng, 5, test::kTableOne, {0.05, 0.6, 0.5, 0.05});
       ASSERT_EQ(x.cols(), 5);
       Scenario s = Line(RobotModel::kSingleIntegrator, {0, 0, 0, 0, 0}, {1, 2, 3, 4, 5});
       s.robots[3].goal_m.reset();
@@ -341,7 +341,8 @@ TEST(ComputeStepScale, DescentNeverRaisesThePotential) {
         const StepScale scale = ComputeStepScale(s, st.poses, terms);
         std::vector<Command> sent;
         for (int k = 0; k < 4; ++k) {
-          sent.push_back(ScaleCommand(s, k, RobotCommand(s, k, st.poses, x, terms), scale.Factor()));
+          sent.push_back(
+              ScaleCommand(s, k, RobotCommand(s, k, st.poses, x, terms), scale.Factor()));
         }
         StepWorld(s, sent, st);
         const double next = SwarmPotential(s, st.poses);

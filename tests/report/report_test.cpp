@@ -24,8 +24,9 @@ using testing::RunCommand;
 using testing::TestDir;
 
 const std::vector<std::string> kShipped = {
-    "crossing",    "disconnected_goals", "experiment1",        "experiment2",        "experiment3",
-    "experiment4", "far_goals",          "motivating_bounded", "motivating_lambda2", "remark2_offset"};
+    "crossing",           "disconnected_goals", "experiment1", "experiment2",
+    "experiment3",        "experiment4",        "far_goals",   "motivating_bounded",
+    "motivating_lambda2", "remark2_offset"};
 
 // What the page must say the commit is: git's short hash (maybe -dirty), or "unknown".
 std::string ExpectedCommitPrefix() {

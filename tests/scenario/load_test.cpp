@@ -184,17 +184,16 @@ robots:
 }
 
 TEST(LoadScenario, SaturationAndGuard) {
-  Scenario s = LoadScenarioText(
-      With("  dead_zone_omega: 0.05\n", "  dead_zone_omega: 0.05\n  saturation: common\n"
-                                        "guard: {margin: 0.25, descent: true}\n"),
-      kSource);
+  Scenario s = LoadScenarioText(With("  dead_zone_omega: 0.05\n",
+                                     "  dead_zone_omega: 0.05\n  saturation: common\n"
+                                     "guard: {margin: 0.25, descent: true}\n"),
+                                kSource);
   EXPECT_EQ(s.saturation, SaturationMode::kCommon);
   EXPECT_TRUE(s.guard.enabled);
   EXPECT_DOUBLE_EQ(s.guard.margin, 0.25);
   EXPECT_TRUE(s.guard.descent);
-  s = LoadScenarioText(With("  v_max: 0.5\n", "  v_max: 0.5\n  saturation: per_robot\n") +
-                           "guard: {}\n",
-                       kSource);
+  s = LoadScenarioText(
+      With("  v_max: 0.5\n", "  v_max: 0.5\n  saturation: per_robot\n") + "guard: {}\n", kSource);
   EXPECT_EQ(s.saturation, SaturationMode::kPerRobot);
   EXPECT_TRUE(s.guard.enabled) << "an empty guard map turns it on with its defaults";
   EXPECT_EQ(s.guard.margin, 0.0);
@@ -222,8 +221,8 @@ TEST(LoadScenario, BadSaturationAndGuardValues) {
   // The floor is alpha + margin.
   EXPECT_SCENARIO_ERROR(With("  alpha: 0.0", "  alpha: 0.5", guard("guard: {margin: 0.5}")),
                         "guard.margin", "0.5", 21);
-  EXPECT_NO_THROW(
-      LoadScenarioText(With("  alpha: 0.0", "  alpha: 0.5", guard("guard: {margin: 0.4}")), kSource));
+  EXPECT_NO_THROW(LoadScenarioText(
+      With("  alpha: 0.0", "  alpha: 0.5", guard("guard: {margin: 0.4}")), kSource));
 }
 
 TEST(LoadScenario, RateChangesDefaultStepAndAcceptsDividingSteps) {

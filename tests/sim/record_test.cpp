@@ -1,11 +1,11 @@
 // SummaryBuilder's saturation, guard and chatter measures on hand-made tick records.
 
+#include "swarm/sim/record.hpp"
+
 #include <gtest/gtest.h>
 
 #include <limits>
 #include <nlohmann/json.hpp>
-
-#include "swarm/sim/record.hpp"
 
 namespace swarm::sim {
 namespace {
@@ -81,7 +81,8 @@ TEST(SummaryBuilder, UnicycleVelocityIsInTheWorldFrame) {
   const Scenario s = Three(RobotModel::kUnicycle);
   SummaryBuilder b(s);
   for (std::int64_t k = 0; k < 100; ++k) {
-    TickRecord r = Row(s, k, {Command{0.0, 0.0, 1e-4, 3.0}, Command{}, Command{0.0, 0.0, 0.3, 0.0}});
+    TickRecord r =
+        Row(s, k, {Command{0.0, 0.0, 1e-4, 3.0}, Command{}, Command{0.0, 0.0, 0.3, 0.0}});
     r.poses[0].theta_rad = k % 2 == 0 ? 0.0 : M_PI;  // v along +x, then along -x
     b.Add(r);
   }

@@ -26,18 +26,16 @@ std::string Name(const Options& o) {
          (o.saturation == SaturationMode::kCommon ? "_common" : "_per_robot");
 }
 
-void PrintTo(const Options& o, std::ostream* os) {
-  *os << Name(o) << (o.guard ? " guarded" : "");
-}
+void PrintTo(const Options& o, std::ostream* os) { *os << Name(o) << (o.guard ? " guarded" : ""); }
 
 double LogUniform(std::mt19937& rng, double lo, double hi) {
   return std::exp(std::uniform_real_distribution<double>(std::log(lo), std::log(hi))(rng));
 }
 
 // A connected random start of 3-6 robots (each within 0.8-1.6 m of an earlier one); goals in a
-// box of side 3, 10 or 30 m whose centre is up to max_goal_offset_m away; gains kc, kf, ka each 1-10x Table
-// I's (1, 1, 0.1); alpha_bar from {0.5, 2, 10}; v_max 0.5 m/s, 2 m/s or none. Everything is drawn
-// before the options apply, so one seed gives the same problem in every mode.
+// box of side 3, 10 or 30 m whose centre is up to max_goal_offset_m away; gains kc, kf, ka each
+// 1-10x Table I's (1, 1, 0.1); alpha_bar from {0.5, 2, 10}; v_max 0.5 m/s, 2 m/s or none.
+// Everything is drawn before the options apply, so one seed gives the same problem in every mode.
 Scenario RandomHardProblem(std::mt19937& rng, const Options& o, double rate_hz, double duration_s) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Scenario s;
@@ -124,7 +122,8 @@ double ArcLawError(const Scenario& s, const testing::Run& run) {
 // alpha_bar; odd trials add the descent condition. Returns the guard's floor alpha + margin.
 double RandomBand(std::mt19937& rng, int trial, Scenario& s) {
   ConnectivityParams& band = s.controller.connectivity;
-  const double start = std::exp(LogDetM(Laplacian(PositionsOf(InitialState(s).poses), s.controller.bump)));
+  const double start =
+      std::exp(LogDetM(Laplacian(PositionsOf(InitialState(s).poses), s.controller.bump)));
   const double top = std::min(start, band.alpha_bar);
   if (rng() % 2 == 0) band.alpha = 0.5 * top;
   if (rng() % 2 == 0) s.guard.margin = 0.5 * (top - band.alpha);
@@ -157,12 +156,11 @@ TEST_P(Guarded, AboveTheFloorAtEveryTickForAnyRateAndGains) {
 
     s.guard.enabled = false;
     const testing::Run unguarded = testing::RunAll(s);
-    crossed_unguarded += std::any_of(unguarded.records.begin(), unguarded.records.end(),
-                                     [&](const TickRecord& r) {
-                                       return !(r.log_det_m > std::log(floor));
-                                     })
-                             ? 1
-                             : 0;
+    crossed_unguarded +=
+        std::any_of(unguarded.records.begin(), unguarded.records.end(),
+                    [&](const TickRecord& r) { return !(r.log_det_m > std::log(floor)); })
+            ? 1
+            : 0;
   }
   RecordProperty("crossed_without_guard", crossed_unguarded);
   RecordProperty("guard_connectivity_ticks", static_cast<int>(connectivity_ticks));
@@ -233,8 +231,8 @@ TEST(CommonSaturation, DescentSettlesTheRunsPerRobotClippingLeavesUnsettled) {
       const std::uint32_t seed = rng();
       for (std::size_t m = 0; m < modes.size(); ++m) {
         std::mt19937 problem_rng(seed);
-        Scenario s = RandomHardProblem(problem_rng, {model, modes[m].saturation, modes[m].descent, 3.0},
-                                       100.0, 60.0);
+        Scenario s = RandomHardProblem(
+            problem_rng, {model, modes[m].saturation, modes[m].descent, 3.0}, 100.0, 60.0);
         s.limits.v_max_mps = 0.5;
         s.guard.descent = modes[m].descent;
         const testing::Run run = testing::RunAll(s);
@@ -242,7 +240,8 @@ TEST(CommonSaturation, DescentSettlesTheRunsPerRobotClippingLeavesUnsettled) {
         unsettled[m] += run.summary.settled ? 0 : 1;
       }
     }
-    const std::string model_name = model == RobotModel::kUnicycle ? "unicycle" : "single_integrator";
+    const std::string model_name =
+        model == RobotModel::kUnicycle ? "unicycle" : "single_integrator";
     for (std::size_t m = 0; m < modes.size(); ++m) {
       RecordProperty("unsettled_" + modes[m].name + "_" + model_name, unsettled[m]);
       std::printf("%s, %s: %d of 10 unsettled at 100 Hz\n", model_name.c_str(),

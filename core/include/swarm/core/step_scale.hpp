@@ -52,7 +52,7 @@ struct StepScale {
   double saturation = 1.0;
   /// The guard's backtracking factor: 2^-shortenings, or 0 when no step long enough was safe.
   double guard = 1.0;
-  int shortenings = 0;  ///< Halvings the guard made this tick (for D and for descent).
+  int shortenings = 0;               ///< Halvings the guard made this tick (for D and for descent).
   int connectivity_shortenings = 0;  ///< Of those, halvings a predicted D at the floor forced.
   /// False when not even guard = 0 keeps D above the guard's floor: scripted robots (which the
   /// guard cannot slow) or non-finite commands move the swarm across it regardless.

@@ -91,16 +91,16 @@ struct Summary {
   // How the discrete loop met its limits and whether it came to rest. "Controlled" robots are
   // those without a script; a robot's velocity u is its world-frame (vx, vy), or v (cos theta,
   // sin theta) for a unicycle. The tail is the last 10 % of the run's ticks (at least 2).
-  std::int64_t saturated_ticks = 0;         ///< Ticks with common saturation s < 1.
-  std::int64_t limited_ticks = 0;           ///< Ticks with a controlled robot at a limit.
-  std::int64_t guard_shortenings = 0;       ///< The guard's halvings, summed over ticks.
-  std::int64_t guard_shortened_ticks = 0;   ///< Ticks the guard shortened.
+  std::int64_t saturated_ticks = 0;           ///< Ticks with common saturation s < 1.
+  std::int64_t limited_ticks = 0;             ///< Ticks with a controlled robot at a limit.
+  std::int64_t guard_shortenings = 0;         ///< The guard's halvings, summed over ticks.
+  std::int64_t guard_shortened_ticks = 0;     ///< Ticks the guard shortened.
   std::int64_t guard_connectivity_ticks = 0;  ///< Of those, ticks a predicted D forced it.
-  std::int64_t guard_infeasible_ticks = 0;  ///< Ticks not even a zero step kept D up.
-  double min_step_factor = 1.0;             ///< Smallest s * guard factor of the run.
-  double chatter_mps = 0.0;       ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
+  std::int64_t guard_infeasible_ticks = 0;    ///< Ticks not even a zero step kept D up.
+  double min_step_factor = 1.0;               ///< Smallest s * guard factor of the run.
+  double chatter_mps = 0.0;         ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
   double tail_max_speed_mps = 0.0;  ///< Largest controlled |u| in the tail, m/s.
-  bool settled = false;           ///< tail_max_speed_mps < kSettledSpeedMps.
+  bool settled = false;             ///< tail_max_speed_mps < kSettledSpeedMps.
 };
 
 /// A run has settled when no controlled robot moves faster than this (m/s) at any tick of the
