@@ -41,8 +41,8 @@ struct GuardParams {
 
 /// The guard halves the step until it is safe or no controlled robot would travel this far in
 /// the tick (metres); then it stops them (factor 0). Far below any physical step, far above the
-/// rounding of positions: without limits a raw command near the barrier can be 1e40 m/s, and the
-/// safe step still a millimetre.
+/// rounding of positions: without limits a raw command near the barrier can exceed 1e100 m/s
+/// while the safe step is still a fraction of a millimetre.
 inline constexpr double kMinGuardTravelM = 1e-12;
 
 /// One tick's swarm-wide factor on the controlled robots' raw commands, and why.
@@ -54,8 +54,8 @@ struct StepScale {
   double guard = 1.0;
   int shortenings = 0;               ///< Halvings the guard made this tick (for D and for descent).
   int connectivity_shortenings = 0;  ///< Of those, halvings a predicted D at the floor forced.
-  /// False when not even guard = 0 keeps D above the guard's floor: scripted robots (which the
-  /// guard cannot slow) or non-finite commands move the swarm across it regardless.
+  /// False when not even guard = 0 (the controlled robots standing still) keeps D above the
+  /// guard's floor: scripted robots, which the factor cannot slow, take the swarm across it.
   bool feasible = true;
 
   /// The factor each controlled robot applies: saturation * guard, in [0, 1].
@@ -104,9 +104,9 @@ double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses)
 /// does not fall further; for the bounded law also when it keeps beta finite (it overflows for
 /// D / alpha_bar below ~1e-77 with alpha = 0); with `descent` also when it does not raise V.
 /// Halves the guard factor until the step is safe, or until no controlled robot would travel
-/// kMinGuardTravelM, then tries 0 (feasible = false if that fails too: only scripted robots or
-/// non-finite commands, which the factor cannot slow, can make a zero step unsafe). Per-robot
-/// saturation without the guard returns StepScale{} without computing anything.
+/// kMinGuardTravelM, then tries 0 (feasible = false if that fails too: only scripted robots,
+/// which the factor cannot slow, can make a zero step unsafe). Per-robot saturation without the
+/// guard returns StepScale{} without computing anything.
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
                            const ConnectivityTerms& terms);
 
