@@ -37,6 +37,7 @@
 
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "swarm/core/step_scale.hpp"
 #include "swarm/launch/group.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/topics.hpp"
@@ -157,6 +158,13 @@ int RunDistributed(const RunOptions& o) {
     return kExitBadInput;
   }
   const Scenario scenario = LoadScenarioFile(o.scenario);
+  if (NeedsStepScale(scenario)) {
+    std::fprintf(stderr,
+                 "swarm run: %s: limits.saturation: common and guard run only in `swarm sim` so "
+                 "far (the distributed processes do not apply the step factor yet)\n",
+                 o.scenario.c_str());
+    return kExitBadInput;
+  }
   const fs::path out = o.out_dir;
   const fs::path logs = out / "processes";
   fs::create_directories(logs);

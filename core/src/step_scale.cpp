@@ -96,10 +96,14 @@ double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses)
   return v;
 }
 
+bool NeedsStepScale(const Scenario& scenario) {
+  return scenario.saturation == SaturationMode::kCommon || scenario.guard.enabled;
+}
+
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
                            const ConnectivityTerms& terms) {
   StepScale out;
-  if (scenario.saturation == SaturationMode::kPerRobot && !scenario.guard.enabled) return out;
+  if (!NeedsStepScale(scenario)) return out;
   const Positions x = PositionsOf(poses);
   std::vector<Command> raw(poses.size());
   for (std::size_t k = 0; k < poses.size(); ++k) {

@@ -34,13 +34,8 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
       spdlog::info("scenario '{}': {} robots, domain {}{}", loaded->scenario.name,
                    loaded->scenario.robots.size(), common.domain,
                    common.lockstep ? ", lockstep" : "");
-      const Scenario& s = loaded->scenario;
-      if (s.saturation != SaturationMode::kPerRobot || s.guard.enabled) {
-        // Until Connectivity(k) carries the step factor, agents would ignore it: refuse rather
-        // than run a different controller than the file asks for.
-        spdlog::error("scenario '{}': limits.saturation: common and guard run only in `swarm sim` "
-                      "so far, not in the distributed runtime",
-                      s.name);
+      if (const auto reason = UnsupportedScenario(loaded->scenario)) {
+        spdlog::error("{}", *reason);
         return kExitBadInput;
       }
     }

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "support/process.hpp"
@@ -38,6 +40,23 @@ TEST_P(RuntimeProgram, MissingScenarioFileExitsTwoNamingIt) {
                             " --domain 230 --scenario " + missing);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
+}
+
+// Until Connectivity(k) carries the step factor, a scenario that needs one is refused rather
+// than run as if it did not (docs/controllers.md, "Saturation and the guard").
+TEST_P(RuntimeProgram, CommonSaturationOrGuardIsRefused) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("swarm_programs_test_guard_" + GetParam().name + ".yaml");
+  {
+    std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/crossing.yaml");
+    std::ofstream out(file);
+    out << in.rdbuf() << "guard: {}\n";
+  }
+  const auto r = RunCommand(Program(GetParam().name) + " " + GetParam().required_args +
+                            " --domain 230 --scenario " + file.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("swarm sim"), std::string::npos) << r.output;
+  std::filesystem::remove(file);
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -53,6 +53,37 @@ TEST(SwarmSim, WritesLogAndSummaryAndPrintsSummary) {
   fs::remove_all(out);
 }
 
+// limits.saturation and guard: `swarm sim` runs them and says so in the summary; `swarm run`
+// refuses them (exit 2, naming the file) until the distributed processes apply the factor.
+TEST(SwarmSim, CommonSaturationAndGuardRunInSimOnly) {
+  std::string text = ReadText(kExperiment2);
+  const std::string limits = "limits: {v_max: 0.5, omega_max: 3.9}";
+  const auto at = text.find(limits);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, limits.size(), "limits: {v_max: 0.5, omega_max: 3.9, saturation: common}\n"
+                                  "guard: {margin: 0.001}");
+  const fs::path dir = TestDir("common_guard");
+  const fs::path file = dir / "common_guard.yaml";
+  std::ofstream(file) << text;
+
+  const auto sim = RunCommand(Program("swarm") + " sim " + file.string() + " --out " +
+                              (dir / "sim").string() + " --quiet");
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const auto summary = nlohmann::json::parse(ReadText(dir / "sim" / "summary.json"));
+  EXPECT_EQ(summary["saturation"], "common");
+  EXPECT_EQ(summary["guard"]["margin"], 0.001);
+  EXPECT_GT(summary["saturated_ticks"].get<int>(), 0);
+  EXPECT_EQ(summary["guard_infeasible_ticks"], 0);
+  EXPECT_TRUE(summary["settled"].get<bool>());
+
+  const auto run = RunCommand(Program("swarm") + " run " + file.string() + " --out " +
+                              (dir / "run").string() + " --lockstep --domain 231");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find(file.string()), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("swarm sim"), std::string::npos) << run.output;
+  fs::remove_all(dir);
+}
+
 TEST(SwarmSim, HelpOnEveryCommand) {
   for (const char* args : {" --help", " sim --help"}) {
     const auto r = RunCommand(Program("swarm") + args);

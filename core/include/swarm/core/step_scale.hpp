@@ -97,6 +97,10 @@ TickPrediction PredictTick(const Scenario& scenario, const std::vector<Pose2>& p
 /// without a goal have no Vf). Dimensionless V_conn; Vf and Va as in potentials.hpp.
 double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses);
 
+/// True when the scenario asks for a swarm-wide factor (common saturation or the guard);
+/// otherwise ComputeStepScale returns StepScale{} and ScaleCommand leaves every command alone.
+bool NeedsStepScale(const Scenario& scenario);
+
 /// The coordinator's decision for one tick, from every pose and its terms: each robot's raw
 /// command (RobotCommand), common saturation if the scenario asks for it, then the guard if
 /// enabled. Above the guard's floor alpha + margin a step is safe when D stays above the floor at
@@ -105,8 +109,8 @@ double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses)
 /// D / alpha_bar below ~1e-77 with alpha = 0); with `descent` also when it does not raise V.
 /// Halves the guard factor until the step is safe, or until no controlled robot would travel
 /// kMinGuardTravelM, then tries 0 (feasible = false if that fails too: only scripted robots,
-/// which the factor cannot slow, can make a zero step unsafe). Per-robot saturation without the
-/// guard returns StepScale{} without computing anything.
+/// which the factor cannot slow, can make a zero step unsafe). Without NeedsStepScale it returns
+/// StepScale{} without computing anything.
 StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& poses,
                            const ConnectivityTerms& terms);
 
