@@ -60,8 +60,9 @@ TEST(SwarmSim, CommonSaturationAndGuardRunInSimOnly) {
   const std::string limits = "limits: {v_max: 0.5, omega_max: 3.9}";
   const auto at = text.find(limits);
   ASSERT_NE(at, std::string::npos);
-  text.replace(at, limits.size(), "limits: {v_max: 0.5, omega_max: 3.9, saturation: common}\n"
-                                  "guard: {margin: 0.001}");
+  text.replace(at, limits.size(),
+               "limits: {v_max: 0.5, omega_max: 3.9, saturation: common}\n"
+               "guard: {margin: 0.001}");
   const fs::path dir = TestDir("common_guard");
   const fs::path file = dir / "common_guard.yaml";
   std::ofstream(file) << text;
