@@ -178,8 +178,9 @@ std::string StudyYaml(const std::string& yaml, const std::string& name, double r
     } else if (std::regex_match(line, m, kLimits)) {
       limits = true;
       if (mode.unlimited) continue;
-      if (mode.saturation)
+      if (mode.saturation) {
         line = "limits: {saturation: " + std::string(mode.saturation) + ", " + m[1].str();
+      }
     } else if (line.rfind("limits:", 0) == 0) {
       throw std::runtime_error(file.string() + ": the study needs `limits: {...}` in flow style");
     }

@@ -160,11 +160,11 @@ void ParseGuard(const Reader& reader, const Map& top, Scenario& s, const Nodes& 
     RequireAtLeast(reader, *margin, 0.0);
     const ConnectivityParams& band = s.controller.connectivity;
     if (!(band.alpha + margin->x < band.alpha_bar)) {
+      const std::string alpha = Render(nodes.alpha.node);
+      const std::string alpha_bar = Render(nodes.alpha_bar.node);
       reader.Fail(margin->node, margin->field, Render(margin->node),
-                  "alpha (" + Render(nodes.alpha.node) +
-                      ") + margin must be smaller than "
-                      "alpha_bar (" +
-                      Render(nodes.alpha_bar.node) + ")");
+                  "alpha (" + alpha + ") + margin must be smaller than alpha_bar (" + alpha_bar +
+                      ")");
     }
     s.guard.margin = margin->x;
   }
