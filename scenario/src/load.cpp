@@ -162,9 +162,9 @@ void ParseGuard(const Reader& reader, const Map& top, Scenario& s, const Nodes& 
     if (!(band.alpha + margin->x < band.alpha_bar)) {
       const std::string alpha = Render(nodes.alpha.node);
       const std::string alpha_bar = Render(nodes.alpha_bar.node);
-      reader.Fail(margin->node, margin->field, Render(margin->node),
-                  "alpha (" + alpha + ") + margin must be smaller than alpha_bar (" + alpha_bar +
-                      ")");
+      reader.Fail(
+          margin->node, margin->field, Render(margin->node),
+          "alpha (" + alpha + ") + margin must be smaller than alpha_bar (" + alpha_bar + ")");
     }
     s.guard.margin = margin->x;
   }
