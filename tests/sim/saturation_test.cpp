@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "scenario_runs.hpp"
+#include "support/scenario_runs.hpp"
 #include "swarm/core/graph.hpp"
 
 namespace swarm::sim {
