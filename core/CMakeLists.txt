@@ -3,6 +3,7 @@
 add_library(swarm_core
   src/bump.cpp
   src/graph.cpp
+  src/neighbour_grid.cpp
   src/potentials.cpp
   src/controller.cpp
   src/kinematics.cpp

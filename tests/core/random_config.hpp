@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <numbers>
@@ -79,6 +80,29 @@ inline Positions RandomConnectedConfig(std::mt19937& rng, int n, const BumpParam
     return x;
   }
   return Positions(2, 0);  // never reached for sensible options; tests check the size
+}
+
+/// Robots spread on a disc of radius rho1 / 2: every pair within rho1, i.e. unit weights.
+inline Positions CompleteGraphConfig(int n, double rho1, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Positions x(2, n);
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector2d p;
+    do {
+      p = Eigen::Vector2d(u(rng), u(rng));
+    } while (p.norm() > 1.0);
+    x.col(k) = 0.49 * rho1 * p;
+  }
+  return x;
+}
+
+/// n robots uniformly at random on a square of side `side_m` (connected or not).
+inline Positions UniformConfig(std::mt19937& rng, int n, double side_m) {
+  std::uniform_real_distribution<double> u(0.0, side_m);
+  Positions x(2, n);
+  for (int k = 0; k < n; ++k) x.col(k) = Eigen::Vector2d(u(rng), u(rng));
+  return x;
 }
 
 /// Fourth-order central difference of a scalar function of one variable.
