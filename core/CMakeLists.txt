@@ -3,6 +3,8 @@
 add_library(swarm_core
   src/bump.cpp
   src/graph.cpp
+  src/sparse_graph.cpp
+  src/lanczos.cpp
   src/neighbour_grid.cpp
   src/potentials.cpp
   src/controller.cpp

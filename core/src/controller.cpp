@@ -3,12 +3,13 @@
 #include <cassert>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace swarm {
 
-ConnectivityTerms ComputeConnectivityTerms(const Positions& positions,
-                                           const ControllerParams& params) {
-  GraphAnalysis graph = AnalyzeGraph(positions, params.bump);
+namespace {
+
+ConnectivityTerms TermsOf(GraphAnalysis graph, const ControllerParams& params) {
   ConnectivityTerms terms;
   terms.connected = graph.connected;
   terms.log_det_m = graph.log_det_m;
@@ -18,22 +19,65 @@ ConnectivityTerms ComputeConnectivityTerms(const Positions& positions,
   return terms;
 }
 
-Eigen::Vector2d PotentialGradient(int k, const Positions& positions,
-                                  const std::optional<Eigen::Vector2d>& goal_m,
-                                  const ControllerParams& params, const ConnectivityTerms& terms) {
+// The gradient of V from the two terms that depend on other robots, given as functions of k
+// (the connectivity term as d(log D)/dx_k).
+template <typename LogDetGradientOf, typename AvoidanceGradientOf>
+Eigen::Vector2d Gradient(int k, const Positions& positions,
+                         const std::optional<Eigen::Vector2d>& goal_m,
+                         const ControllerParams& params, const ConnectivityTerms& terms,
+                         const LogDetGradientOf& log_det_gradient,
+                         const AvoidanceGradientOf& avoidance_gradient) {
   assert(k >= 0 && k < positions.cols());
   const Gains& g = params.gains;
   Eigen::Vector2d grad = Eigen::Vector2d::Zero();
   if (g.kc != 0.0 && terms.log_det_scale != 0.0) {
     // An infinite beta (D / alpha_bar below ~1e-77) must give an infinite push, not 0 * inf.
     const double scale = g.kc * terms.log_det_scale;
-    grad += LogDetGradient(k, positions, params.bump, terms.edges).unaryExpr([scale](double c) {
-      return c == 0.0 ? 0.0 : scale * c;
-    });
+    grad += log_det_gradient().unaryExpr([scale](double c) { return c == 0.0 ? 0.0 : scale * c; });
   }
   if (g.kf != 0.0 && goal_m) grad += g.kf * FormationGradient(positions.col(k), *goal_m);
-  if (g.ka != 0.0) grad += g.ka * AvoidanceGradient(k, positions, params.avoidance);
+  if (g.ka != 0.0) grad += g.ka * avoidance_gradient();
   return grad;
+}
+
+}  // namespace
+
+ConnectivityTerms ComputeConnectivityTerms(const Positions& positions,
+                                           const ControllerParams& params) {
+  return TermsOf(AnalyzeGraph(positions, params.bump), params);
+}
+
+CoordinatorTerms ComputeCoordinatorTerms(const Positions& positions, const ControllerParams& params,
+                                         Lambda2WarmStart& lambda2_state) {
+  GraphAnalysis graph = AnalyzeGraph(positions, params.bump, lambda2_state);
+  const double lambda2 = graph.lambda2.value_or(0.0);
+  return {TermsOf(std::move(graph), params), lambda2};
+}
+
+Eigen::Vector2d PotentialGradient(int k, const Positions& positions,
+                                  const std::optional<Eigen::Vector2d>& goal_m,
+                                  const ControllerParams& params, const ConnectivityTerms& terms) {
+  return Gradient(
+      k, positions, goal_m, params, terms,
+      [&] { return LogDetGradient(k, positions, params.bump, terms.edges); },
+      [&] { return AvoidanceGradient(k, positions, params.avoidance); });
+}
+
+LocalIndex BuildLocalIndex(const Positions& positions, const ControllerParams& params,
+                           const ConnectivityTerms& terms) {
+  return {NeighbourGrid(positions, params.avoidance.R_m),
+          EdgeIncidence(positions.cols(), terms.edges)};
+}
+
+Eigen::Vector2d PotentialGradient(int k, const Positions& positions,
+                                  const std::optional<Eigen::Vector2d>& goal_m,
+                                  const ControllerParams& params, const ConnectivityTerms& terms,
+                                  const LocalIndex& index) {
+  assert(index.avoidance.positions().cols() == positions.cols());
+  return Gradient(
+      k, positions, goal_m, params, terms,
+      [&] { return LogDetGradient(k, positions, params.bump, terms.edges, index.edges); },
+      [&] { return AvoidanceGradient(k, index.avoidance, params.avoidance); });
 }
 
 double WrapAngle(double angle_rad) {

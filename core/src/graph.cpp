@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pivots.hpp"
+
 namespace swarm {
 namespace {
 
@@ -24,14 +26,10 @@ double LogDetFromFactor(const Llt& llt, Eigen::Index n_robots) {
   return std::log(static_cast<double>(n_robots)) + 2.0 * diag.array().log().sum();
 }
 
-// Cholesky of an exactly singular block can still succeed on round-off (pivots of order
-// N * eps relative to the largest); such a pivot means a zero eigenvalue, i.e. a disconnected
-// graph. Genuine bridges this weak (w < 1e-13) lie far inside any barrier alpha > 0 anyway.
 template <typename Llt>
 bool FactorIsRegular(const Llt& llt) {
-  if (llt.info() != Eigen::Success) return false;
-  const Eigen::ArrayXd pivots = llt.matrixLLT().diagonal().array().square();
-  return pivots.size() == 0 || pivots.minCoeff() > 1e-13 * pivots.maxCoeff();
+  return llt.info() == Eigen::Success &&
+         detail::PivotsAreRegular(llt.matrixLLT().diagonal().array().square());
 }
 
 // The top-left (N-1) x (N-1) block of Laplacian(positions, bump), lower triangle only, written
@@ -135,6 +133,21 @@ Eigen::MatrixXd LaplacianPseudoInverse(const Eigen::MatrixXd& laplacian) {
 }
 
 GraphAnalysis AnalyzeGraph(const Positions& positions, const BumpParams& bump) {
+  return positions.cols() < kSparseGraphMinRobots ? AnalyzeGraphDense(positions, bump)
+                                                  : AnalyzeGraphSparse(positions, bump);
+}
+
+GraphAnalysis AnalyzeGraph(const Positions& positions, const BumpParams& bump,
+                           Lambda2WarmStart& lambda2) {
+  if (positions.cols() >= kSparseGraphMinRobots) {
+    return AnalyzeGraphSparse(positions, bump, &lambda2);
+  }
+  GraphAnalysis out = AnalyzeGraphDense(positions, bump);
+  out.lambda2 = positions.cols() < 2 ? 0.0 : Lambda2(Laplacian(positions, bump));
+  return out;
+}
+
+GraphAnalysis AnalyzeGraphDense(const Positions& positions, const BumpParams& bump) {
   const Eigen::Index n = positions.cols();
   GraphAnalysis out;
   if (n < 2) {
@@ -173,16 +186,60 @@ GraphAnalysis AnalyzeGraph(const Positions& positions, const BumpParams& bump) {
   return out;
 }
 
+namespace {
+
+// Edge e's term of robot k's gradient of log D (e touches k).
+Eigen::Vector2d LogDetTerm(int k, const Positions& positions, const BumpParams& bump,
+                           const EdgeFactor& e) {
+  const int other = (e.i == k) ? e.j : e.i;
+  const Eigen::Vector2d diff = positions.col(k) - positions.col(other);
+  const double d = diff.norm();
+  return EdgeWeightDerivative(d, bump) * e.resistance * diff / d;
+}
+
+}  // namespace
+
 Eigen::Vector2d LogDetGradient(int k, const Positions& positions, const BumpParams& bump,
                                std::span<const EdgeFactor> edges) {
   assert(k >= 0 && k < positions.cols());
   Eigen::Vector2d grad = Eigen::Vector2d::Zero();
   for (const EdgeFactor& e : edges) {
-    if (e.i != k && e.j != k) continue;
-    const int other = (e.i == k) ? e.j : e.i;
-    const Eigen::Vector2d diff = positions.col(k) - positions.col(other);
-    const double d = diff.norm();
-    grad += EdgeWeightDerivative(d, bump) * e.resistance * diff / d;
+    if (e.i == k || e.j == k) grad += LogDetTerm(k, positions, bump, e);
+  }
+  return grad;
+}
+
+EdgeIncidence::EdgeIncidence(Eigen::Index robot_count, std::span<const EdgeFactor> edges)
+    : first_(static_cast<std::size_t>(robot_count) + 1, 0), slots_(2 * edges.size()) {
+  for (const EdgeFactor& e : edges) {
+    assert(e.i >= 0 && e.i < robot_count && e.j >= 0 && e.j < robot_count);
+    ++first_[static_cast<std::size_t>(e.i) + 1];
+    ++first_[static_cast<std::size_t>(e.j) + 1];
+  }
+  for (std::size_t k = 1; k < first_.size(); ++k) first_[k] += first_[k - 1];
+  std::vector<int> next(first_.begin(), first_.end() - 1);
+  for (std::size_t p = 0; p < edges.size(); ++p) {
+    for (const int robot : {edges[p].i, edges[p].j}) {
+      slots_[static_cast<std::size_t>(next[static_cast<std::size_t>(robot)]++)] =
+          static_cast<int>(p);
+    }
+  }
+}
+
+std::span<const int> EdgeIncidence::EdgesOf(int k) const {
+  assert(k >= 0 && k < robot_count());
+  const auto k_index = static_cast<std::size_t>(k);
+  return std::span<const int>(slots_).subspan(
+      static_cast<std::size_t>(first_[k_index]),
+      static_cast<std::size_t>(first_[k_index + 1] - first_[k_index]));
+}
+
+Eigen::Vector2d LogDetGradient(int k, const Positions& positions, const BumpParams& bump,
+                               std::span<const EdgeFactor> edges, const EdgeIncidence& incidence) {
+  assert(k >= 0 && k < positions.cols() && incidence.robot_count() == positions.cols());
+  Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+  for (const int p : incidence.EdgesOf(k)) {
+    grad += LogDetTerm(k, positions, bump, edges[static_cast<std::size_t>(p)]);
   }
   return grad;
 }

@@ -3,6 +3,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace swarm {
 namespace {
@@ -81,17 +82,35 @@ double AvoidancePotential(const Positions& positions, const AvoidanceParams& par
   return total;
 }
 
+namespace {
+
+// Robot j's term of grad_k Va, added to `grad` (nothing outside (r, R)).
+void AddAvoidanceTerm(int k, Eigen::Index j, const Positions& positions,
+                      const AvoidanceParams& params, Eigen::Vector2d& grad) {
+  const Eigen::Vector2d diff = positions.col(k) - positions.col(j);
+  const double d = diff.norm();
+  const double dv = PairAvoidanceDerivative(d, params);
+  if (dv != 0.0) grad += dv * diff / d;
+}
+
+}  // namespace
+
 Eigen::Vector2d AvoidanceGradient(int k, const Positions& positions,
                                   const AvoidanceParams& params) {
   assert(k >= 0 && k < positions.cols());
   Eigen::Vector2d grad = Eigen::Vector2d::Zero();
   for (Eigen::Index j = 0; j < positions.cols(); ++j) {
-    if (j == k) continue;
-    const Eigen::Vector2d diff = positions.col(k) - positions.col(j);
-    const double d = diff.norm();
-    const double dv = PairAvoidanceDerivative(d, params);
-    if (dv != 0.0) grad += dv * diff / d;
+    if (j != k) AddAvoidanceTerm(k, j, positions, params, grad);
   }
+  return grad;
+}
+
+Eigen::Vector2d AvoidanceGradient(int k, const NeighbourGrid& grid, const AvoidanceParams& params) {
+  assert(grid.cell_m() >= params.R_m);
+  std::vector<int> near;
+  grid.Candidates(k, near);
+  Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+  for (const int j : near) AddAvoidanceTerm(k, j, grid.positions(), params, grad);
   return grad;
 }
 

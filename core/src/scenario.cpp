@@ -34,8 +34,13 @@ SwarmState InitialState(const Scenario& scenario) {
   return s;
 }
 
-Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
-                     const Positions& positions, const ConnectivityTerms& terms) {
+namespace {
+
+// Robot k's command: its script, or the controller through the model's map from the gradient
+// `gradient()` gives.
+template <typename GradientOf>
+Command CommandOf(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
+                  const GradientOf& gradient) {
   assert(k >= 0 && static_cast<std::size_t>(k) < scenario.robots.size());
   const RobotSpec& robot = scenario.robots[static_cast<std::size_t>(k)];
   if (robot.script) {
@@ -49,12 +54,28 @@ Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& 
     }
     return c;
   }
-  const Eigen::Vector2d grad =
-      PotentialGradient(k, positions, robot.goal_m, scenario.controller, terms);
+  const Eigen::Vector2d grad = gradient(robot.goal_m);
   if (scenario.model == RobotModel::kUnicycle) {
     return UnicycleCommand(grad, poses[static_cast<std::size_t>(k)].theta_rad, scenario.unicycle);
   }
   return SingleIntegratorCommand(grad);
+}
+
+}  // namespace
+
+Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
+                     const Positions& positions, const ConnectivityTerms& terms) {
+  return CommandOf(scenario, k, poses, [&](const std::optional<Eigen::Vector2d>& goal_m) {
+    return PotentialGradient(k, positions, goal_m, scenario.controller, terms);
+  });
+}
+
+Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
+                     const Positions& positions, const ConnectivityTerms& terms,
+                     const LocalIndex& index) {
+  return CommandOf(scenario, k, poses, [&](const std::optional<Eigen::Vector2d>& goal_m) {
+    return PotentialGradient(k, positions, goal_m, scenario.controller, terms, index);
+  });
 }
 
 std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Command>& commands,

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "random_config.hpp"
@@ -250,6 +252,59 @@ TEST(Controller, FiniteCommandsForALongWeakChain) {
     const Eigen::Vector2d grad = PotentialGradient(k, x, std::nullopt, p, terms);
     EXPECT_TRUE(grad.allFinite()) << "k=" << k << " grad=" << grad.transpose();
     EXPECT_EQ(grad.y(), 0.0) << "k=" << k;
+  }
+}
+
+TEST(Controller, EdgeIncidenceListsEachRobotsEdgesInOrder) {
+  std::mt19937 rng(62);
+  const Positions x = test::RandomConnectedConfig(rng, 60, test::kTableOne);
+  const ConnectivityTerms terms = ComputeConnectivityTerms(
+      x, MakeParams(ConnectivityLaw::kLambda2Max, test::kTableOne, {0.0, 1.0}, {0.7, 0.4}));
+  const EdgeIncidence incidence(x.cols(), terms.edges);
+  std::size_t listed = 0;
+  for (int k = 0; k < x.cols(); ++k) {
+    std::vector<int> want;
+    for (std::size_t p = 0; p < terms.edges.size(); ++p) {
+      if (terms.edges[p].i == k || terms.edges[p].j == k) want.push_back(static_cast<int>(p));
+    }
+    const std::span<const int> got = incidence.EdgesOf(k);
+    EXPECT_EQ(std::vector<int>(got.begin(), got.end()), want) << k;
+    listed += got.size();
+  }
+  EXPECT_EQ(listed, 2 * terms.edges.size());
+}
+
+// The per-robot gradient from a LocalIndex is the simple path's, bit for bit, on the dense and
+// the sparse graph path, for both laws (lambda2-max always takes the connectivity gradient).
+TEST(Controller, LocalIndexGivesTheSameGradientBitForBit) {
+  std::mt19937 rng(63);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (const BumpParams& b : BothBumps()) {
+    for (const int n : {2, 40, 300}) {
+      const Positions x = test::RandomConnectedConfig(rng, n, b, {.step_lo = 0.0, .step_hi = 0.5});
+      // alpha_bar just above D, so that the bounded law takes the connectivity gradient too
+      // (unless D is beyond double range: then only lambda2-max does).
+      const double log_d = AnalyzeGraph(x, b).log_det_m;
+      const ConnectivityParams conn{0.0, std::exp(std::min(log_d + 0.5, 700.0))};
+      for (const ConnectivityLaw law : {ConnectivityLaw::kBounded, ConnectivityLaw::kLambda2Max}) {
+        const ControllerParams p = MakeParams(law, b, conn, AvoidanceFor(b));
+        const ConnectivityTerms terms = ComputeConnectivityTerms(x, p);
+        if (law == ConnectivityLaw::kLambda2Max || log_d < 700.0) {
+          ASSERT_NE(terms.log_det_scale, 0.0) << "n=" << n << " log D=" << log_d;
+        }
+        const LocalIndex index = BuildLocalIndex(x, p, terms);
+        for (int k = 0; k < n; ++k) {
+          const std::optional<Eigen::Vector2d> goal =
+              k % 3 == 0 ? std::nullopt
+                         : std::optional<Eigen::Vector2d>(Eigen::Vector2d(u(rng), u(rng)));
+          EXPECT_EQ(LogDetGradient(k, x, b, terms.edges, index.edges),
+                    LogDetGradient(k, x, b, terms.edges));
+          EXPECT_EQ(PotentialGradient(k, x, goal, p, terms, index),
+                    PotentialGradient(k, x, goal, p, terms))
+              << "n=" << n << " k=" << k;
+        }
+      }
+    }
   }
 }
 

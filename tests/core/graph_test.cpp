@@ -21,23 +21,11 @@ namespace swarm {
 namespace {
 
 using test::BothBumps;
+using test::CompleteGraphConfig;
 
 Eigen::VectorXd SortedEigenvalues(const Eigen::MatrixXd& l) {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(l, Eigen::EigenvaluesOnly);
   return solver.eigenvalues();  // ascending
-}
-
-// Robots spread on a disc of radius rho1 / 2: every pair within rho1, i.e. unit weights.
-Positions CompleteGraphConfig(int n, double rho1, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Positions x(2, n);
-  for (int k = 0; k < n; ++k) {
-    Eigen::Vector2d p;
-    do p = Eigen::Vector2d(u(rng), u(rng)); while (p.norm() > 1.0);
-    x.col(k) = 0.49 * rho1 * p;
-  }
-  return x;
 }
 
 TEST(Graph, LaplacianStructure) {

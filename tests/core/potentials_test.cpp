@@ -293,5 +293,24 @@ TEST(Avoidance, GradientIsRepulsiveAndSumsToZero) {
   EXPECT_EQ(AvoidanceGradient(0, x, kAvoidTableOne), Eigen::Vector2d::Zero());
 }
 
+TEST(Avoidance, GridGradientEqualsTheAllRobotsSumBitForBit) {
+  std::mt19937 rng(61);
+  int active = 0;
+  for (const int n : {1, 2, 30, 300}) {
+    for (const double side : {0.5, 3.0, 20.0}) {  // crowded (robots inside r) to sparse
+      const Positions x = test::UniformConfig(rng, n, side);
+      for (const double cell : {kAvoidTableOne.R_m, 2.5 * kAvoidTableOne.R_m}) {
+        const NeighbourGrid grid(x, cell);
+        for (int k = 0; k < n; ++k) {
+          const Eigen::Vector2d want = AvoidanceGradient(k, x, kAvoidTableOne);
+          EXPECT_EQ(AvoidanceGradient(k, grid, kAvoidTableOne), want) << n << " " << side;
+          active += want.norm() > 0.0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(active, 500);
+}
+
 }  // namespace
 }  // namespace swarm

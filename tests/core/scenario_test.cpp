@@ -121,6 +121,28 @@ TEST(Scenario, ControlledRobotCommandsFollowTheController) {
   }
 }
 
+TEST(Scenario, RobotCommandFromALocalIndexIsTheSame) {
+  for (RobotModel model : {RobotModel::kUnicycle, RobotModel::kSingleIntegrator}) {
+    Scenario s = ThreeRobots(model);
+    s.controller.law = ConnectivityLaw::kLambda2Max;  // every term active
+    s.controller.gains.ka = 1.0;
+    s.robots[1].start = {0.9, 0.3, 0.2};  // within R of robot 0
+    const SwarmState st = InitialState(s);
+    const Positions x = PositionsOf(st.poses);
+    const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
+    const LocalIndex index = BuildLocalIndex(x, s.controller, terms);
+    for (int k = 0; k < 3; ++k) {
+      const Command want = RobotCommand(s, k, st.poses, x, terms);
+      const Command got = RobotCommand(s, k, st.poses, x, terms, index);
+      EXPECT_EQ(got.vx_mps, want.vx_mps);
+      EXPECT_EQ(got.vy_mps, want.vy_mps);
+      EXPECT_EQ(got.v_mps, want.v_mps);
+      EXPECT_EQ(got.omega_radps, want.omega_radps);
+      EXPECT_NE(std::hypot(want.vx_mps + want.v_mps, want.vy_mps + want.omega_radps), 0.0);
+    }
+  }
+}
+
 TEST(Scenario, StepWorldAdvancesTickAndAppliesLimits) {
   Scenario s = ThreeRobots(RobotModel::kSingleIntegrator);
   s.limits.v_max_mps = 0.5;

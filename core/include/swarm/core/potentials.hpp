@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "swarm/core/neighbour_grid.hpp"
 #include "swarm/core/types.hpp"
 
 namespace swarm {
@@ -48,7 +49,12 @@ double PairAvoidanceDerivative(double distance_m, const AvoidanceParams& params)
 /// Va = sum_i sum_{j != i} Va_ij / 2, the swarm's total avoidance potential.
 double AvoidancePotential(const Positions& positions, const AvoidanceParams& params);
 
-/// grad_k Va = sum_{j != k} dVa_kj/dd (x_k - x_j) / d_kj, in 1/m.
+/// grad_k Va = sum_{j != k} dVa_kj/dd (x_k - x_j) / d_kj, in 1/m. Looks at all N robots.
 Eigen::Vector2d AvoidanceGradient(int k, const Positions& positions, const AvoidanceParams& params);
+
+/// The same from a NeighbourGrid of the positions with cell_m() >= R, O(robots in the 3 x 3
+/// cells around k): only robots closer than R contribute, and they are summed in the same order
+/// (j ascending), so the result is the same bit for bit.
+Eigen::Vector2d AvoidanceGradient(int k, const NeighbourGrid& grid, const AvoidanceParams& params);
 
 }  // namespace swarm

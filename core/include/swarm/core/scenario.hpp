@@ -69,6 +69,13 @@ SwarmState InitialState(const Scenario& scenario);
 Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
                      const Positions& positions, const ConnectivityTerms& terms);
 
+/// The same from a LocalIndex of these positions and terms (BuildLocalIndex): O(robot k's
+/// neighbours and edges), the same command bit for bit. For callers that compute many robots'
+/// commands from one tick's poses.
+Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
+                     const Positions& positions, const ConnectivityTerms& terms,
+                     const LocalIndex& index);
+
 /// Advances the world one tick: applies the actuator model to each command and integrates the
 /// sub-steps. commands[k] is robot k's raw command. Returns the commands as applied.
 std::vector<Command> StepWorld(const Scenario& scenario, const std::vector<Command>& commands,
