@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "swarm/core/graph.hpp"
+#include "swarm/core/controller.hpp"
 #include "swarm/runtime/wire.hpp"
 
 namespace swarm::coordinator {
@@ -77,8 +77,10 @@ void Coordinator::OnFrame(const msg::PoseFrame& wire_frame) {
   }
 
   const Positions x = PositionsOf(frame.poses);
-  const ConnectivityTerms terms = ComputeConnectivityTerms(x, scenario_.controller);
-  const double lambda2 = Lambda2(Laplacian(x, scenario_.controller.bump));
+  const CoordinatorTerms computed =
+      ComputeCoordinatorTerms(x, scenario_.controller, lambda2_state_);
+  const ConnectivityTerms& terms = computed.terms;
+  const double lambda2 = computed.lambda2;
   const msg::Connectivity sample =
       runtime::MakeConnectivity(scenario_, frame.tick, frame.stamp_ns, terms, lambda2);
   writer_.write(msg::WireView(sample));

@@ -1,6 +1,7 @@
 #pragma once
 /// @file The coordinator of the distributed runtime (docs/runtime.md, step 2): for every complete
-/// PoseFrame(k) it computes ComputeConnectivityTerms and lambda2 and publishes Connectivity(k)
+/// PoseFrame(k) it computes the terms and lambda2 (ComputeCoordinatorTerms, lambda2 warm-started
+/// from the previous frame's eigenvector on the sparse path) and publishes Connectivity(k)
 /// (same tick, pose stamp copied) on the exclusive-ownership topic with its strength. Frames with
 /// a missing, invalid or non-finite pose get no sample (rate-limited warning). Ends on
 /// RunControl finished/aborted or on a stop.
@@ -66,6 +67,7 @@ class Coordinator {
   dds::Writer<swarm_msg_Connectivity> writer_;
   dds::WaitSet waitset_;
 
+  Lambda2WarmStart lambda2_state_;
   bool have_state_ = false;
   bool lost_ = false;
   std::int64_t last_warn_ns_ = 0;
