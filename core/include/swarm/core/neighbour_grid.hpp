@@ -2,7 +2,6 @@
 /// @file A uniform grid over robot positions: the robots near one robot, or every pair closer
 /// than a radius, without looking at all N robots (or N^2 pairs).
 
-#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -11,14 +10,14 @@
 namespace swarm {
 
 /// Robots binned into square cells of side at least cell_m (world frame). Two robots closer than
-/// cell_m lie in the same or adjacent cells, so every query looks at 3 x 3 cells. Building sorts
-/// the robots by cell, O(N log N); a query costs O(robots in those cells). Holds a copy of the
-/// positions; immutable once built, copyable and movable.
+/// cell_m lie in the same or adjacent cells, so every query looks at 3 x 3 cells. Building is a
+/// counting sort of the robots by cell, O(N); a query costs O(robots in those cells). Holds a
+/// copy of the positions; immutable once built, copyable and movable.
 class NeighbourGrid {
  public:
-  /// Bins `positions` (finite) into cells of side cell_m > 0, metres. The cells are made larger
-  /// if the bounding box would need more than 2^30 of them along an axis (a huge spread), which
-  /// keeps every query correct and only makes it look at more robots.
+  /// Bins `positions` (finite) into cells of side cell_m > 0, metres. The cells cover the
+  /// bounding box; where that would take more than about 4 N cells (a swarm spread far apart)
+  /// they are made larger, which keeps every query correct and only makes it look at more robots.
   NeighbourGrid(const Positions& positions, double cell_m);
 
   /// Every robot j != k in the 3 x 3 cells around robot k, ascending: a superset of the robots
@@ -35,16 +34,17 @@ class NeighbourGrid {
   const Positions& positions() const { return positions_; }
 
  private:
-  std::uint64_t KeyOf(std::int64_t cx, std::int64_t cy) const;
-  std::pair<std::int64_t, std::int64_t> CellOf(int k) const;
+  // Calls visit(first, last) for the robots_ ranges of the 3 x 3 cells around robot k.
+  template <typename Visit>
+  void ForEachNearbyRange(int k, const Visit& visit) const;
 
   Positions positions_;
   double cell_m_ = 0.0;
-  double side_m_ = 0.0;  // the cell side actually used (>= cell_m_)
-  double origin_x_m_ = 0.0;
-  double origin_y_m_ = 0.0;
-  std::vector<std::uint64_t> keys_;  // sorted cell keys, one per robot
-  std::vector<int> robots_;          // robot of each entry of keys_ (ascending within a cell)
+  int columns_ = 1;              // cells along x
+  int rows_ = 1;                 // cells along y
+  std::vector<int> cell_of_;     // robot -> cell (row-major)
+  std::vector<int> cell_start_;  // cell -> first entry of robots_ (columns_ * rows_ + 1)
+  std::vector<int> robots_;      // robots by cell, ascending within a cell
 };
 
 }  // namespace swarm
