@@ -69,40 +69,105 @@ struct ReducedFactor {
   bool regular = false;
 };
 
+// The reduced Laplacian (robot `ground` removed, the others renumbered in order) by rows:
+// each row's off-diagonal columns ascending with their values -w_ij, and the diagonal.
+struct ReducedRows {
+  std::vector<int> start;  // row r's entries are [start[r], start[r + 1])
+  std::vector<int> column;
+  std::vector<double> value;
+  std::vector<double> diagonal;
+};
+
+// A robot's index in the reduced Laplacian.
+int Reduced(int robot, int ground) { return robot - (robot > ground ? 1 : 0); }
+
+ReducedRows ReducedRowsOf(const WeightedPairs& graph, int ground) {
+  const int n = static_cast<int>(graph.degree.size());
+  const auto reduced = [ground](int robot) { return Reduced(robot, ground); };
+  ReducedRows rows;
+  rows.start.assign(static_cast<std::size_t>(n), 0);  // n - 1 rows + 1
+  for (const auto& [i, j] : graph.pairs) {
+    if (i == ground || j == ground) continue;
+    ++rows.start[static_cast<std::size_t>(reduced(i)) + 1];
+    ++rows.start[static_cast<std::size_t>(reduced(j)) + 1];
+  }
+  for (std::size_t r = 1; r < rows.start.size(); ++r) rows.start[r] += rows.start[r - 1];
+  rows.column.resize(static_cast<std::size_t>(rows.start.back()));
+  rows.value.resize(rows.column.size());
+  // Pairs sorted by (i, j): row r receives its smaller neighbours (from earlier rows) first,
+  // then its larger ones, each ascending.
+  std::vector<int> next(rows.start.begin(), rows.start.end() - 1);
+  for (std::size_t p = 0; p < graph.pairs.size(); ++p) {
+    const auto [i, j] = graph.pairs[p];
+    if (i == ground || j == ground) continue;
+    for (const auto& [row, col] :
+         {std::pair(reduced(i), reduced(j)), std::pair(reduced(j), reduced(i))}) {
+      const auto slot = static_cast<std::size_t>(next[static_cast<std::size_t>(row)]++);
+      rows.column[slot] = col;
+      rows.value[slot] = -graph.weights[p];
+    }
+  }
+  for (int robot = 0; robot < n; ++robot) {
+    if (robot != ground) rows.diagonal.push_back(graph.degree(robot));
+  }
+  return rows;
+}
+
+// The upper triangle of P A P^T, column-compressed with rows ascending, for A given by rows and
+// P by new_of_old (old index -> new index; empty: the identity).
+SparseMatrix PermutedUpper(const ReducedRows& rows, const std::vector<int>& new_of_old) {
+  const int m = static_cast<int>(rows.diagonal.size());
+  const auto to_new = [&new_of_old](int old) {
+    return new_of_old.empty() ? old : new_of_old[static_cast<std::size_t>(old)];
+  };
+  SparseMatrix upper(m, m);
+  int* const start = upper.outerIndexPtr();
+  for (int old = 0; old < m; ++old) {
+    int count = 1;  // the diagonal
+    for (int p = rows.start[static_cast<std::size_t>(old)];
+         p < rows.start[static_cast<std::size_t>(old) + 1]; ++p) {
+      count += to_new(rows.column[static_cast<std::size_t>(p)]) < to_new(old) ? 1 : 0;
+    }
+    start[to_new(old) + 1] = count;
+  }
+  for (int c = 0; c < m; ++c) start[c + 1] += start[c];
+  upper.resizeNonZeros(start[m]);
+  std::vector<std::pair<int, double>> entries;
+  for (int old = 0; old < m; ++old) {
+    const int col = to_new(old);
+    entries.clear();
+    for (int p = rows.start[static_cast<std::size_t>(old)];
+         p < rows.start[static_cast<std::size_t>(old) + 1]; ++p) {
+      const int row = to_new(rows.column[static_cast<std::size_t>(p)]);
+      if (row < col) entries.emplace_back(row, rows.value[static_cast<std::size_t>(p)]);
+    }
+    std::sort(entries.begin(), entries.end());
+    entries.emplace_back(col, rows.diagonal[static_cast<std::size_t>(old)]);
+    int q = start[col];
+    for (const auto& [row, value] : entries) {
+      upper.innerIndexPtr()[q] = row;
+      upper.valuePtr()[q++] = value;
+    }
+  }
+  return upper;
+}
+
 void Factor(const WeightedPairs& graph, int ground, ReducedFactor& out) {
   const int n = static_cast<int>(graph.degree.size());
   const int m = n - 1;
-  const auto reduced = [ground](int robot) { return robot - (robot > ground ? 1 : 0); };
-  // Lower triangle, column by column: the pairs are sorted by (i, j), which is column-major
-  // order for the lower triangle, and reduced() keeps it.
-  SparseMatrix lower(m, m);
-  {
-    std::vector<Eigen::Triplet<double, int>> entries;
-    entries.reserve(graph.pairs.size() + static_cast<std::size_t>(m));
-    for (int robot = 0; robot < n; ++robot) {
-      if (robot != ground)
-        entries.emplace_back(reduced(robot), reduced(robot), graph.degree(robot));
-    }
-    for (std::size_t p = 0; p < graph.pairs.size(); ++p) {
-      const auto [i, j] = graph.pairs[p];
-      if (i == ground || j == ground) continue;
-      entries.emplace_back(reduced(j), reduced(i), -graph.weights[p]);
-    }
-    lower.setFromTriplets(entries.begin(), entries.end());
-  }
+  const ReducedRows rows = ReducedRowsOf(graph, ground);
   Permutation new_to_old;
-  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), new_to_old);
+  Eigen::AMDOrdering<int>()(PermutedUpper(rows, {}).selfadjointView<Eigen::Upper>(), new_to_old);
   const Permutation old_to_new = new_to_old.inverse();
-  SparseMatrix upper(m, m);
-  upper.selfadjointView<Eigen::Upper>() =
-      lower.selfadjointView<Eigen::Lower>().twistedBy(old_to_new);
+  const std::vector<int> new_of_old(old_to_new.indices().data(), old_to_new.indices().data() + m);
+  const SparseMatrix upper = PermutedUpper(rows, new_of_old);
 
   out.ground = ground;
   out.row_of.assign(static_cast<std::size_t>(n), -1);
   out.robot_of.assign(static_cast<std::size_t>(m), 0);
   for (int robot = 0; robot < n; ++robot) {
     if (robot == ground) continue;
-    const int row = old_to_new.indices()(reduced(robot));
+    const int row = new_of_old[static_cast<std::size_t>(Reduced(robot, ground))];
     out.row_of[static_cast<std::size_t>(robot)] = row;
     out.robot_of[static_cast<std::size_t>(row)] = robot;
   }
@@ -244,6 +309,16 @@ Eigen::SparseMatrix<double> SparseLaplacian(const Positions& positions, const Bu
   Eigen::SparseMatrix<double> l(n, n);
   l.setFromTriplets(entries.begin(), entries.end());
   return l;
+}
+
+double Lambda2Sparse(const Positions& positions, const BumpParams& bump,
+                     Lambda2WarmStart* lambda2) {
+  if (positions.cols() < 2) return 0.0;
+  ReducedFactor factor;
+  Factor(FindPairs(positions, bump), ChooseGround(positions), factor);
+  if (!factor.regular) return 0.0;
+  Lambda2WarmStart cold;
+  return Lambda2FromFactor(factor, lambda2 != nullptr ? *lambda2 : cold);
 }
 
 GraphAnalysis AnalyzeGraphSparse(const Positions& positions, const BumpParams& bump,

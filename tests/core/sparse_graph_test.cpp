@@ -60,6 +60,7 @@ void ExpectSparseMatchesDense(const Positions& x, const BumpParams& b, const std
     EXPECT_EQ(sparse.log_det_m, -std::numeric_limits<double>::infinity()) << what;
     EXPECT_TRUE(sparse.edges.empty()) << what;
     EXPECT_EQ(*sparse.lambda2, 0.0) << what;
+    EXPECT_EQ(Lambda2Sparse(x, b), 0.0) << what;
     return;
   }
   const double log_d_scale = std::max(1.0, std::abs(dense.log_det_m));
@@ -82,6 +83,7 @@ void ExpectSparseMatchesDense(const Positions& x, const BumpParams& b, const std
         << what << " lambda2 " << *sparse.lambda2 << " vs " << want;
     const double rel = Relative(*sparse.lambda2, Lambda2ViaPseudoInverse(l));
     EXPECT_LE(rel, 1e-9) << what << " lambda2 " << *sparse.lambda2;
+    EXPECT_EQ(Lambda2Sparse(x, b), *sparse.lambda2) << what;  // the same factor and start
     EXPECT_TRUE(cold.converged) << what;
     EXPECT_EQ(cold.vector.size(), n);
     worst.lambda2 = std::max(worst.lambda2, rel);

@@ -89,6 +89,12 @@ GraphAnalysis AnalyzeGraphDense(const Positions& positions, const BumpParams& bu
 GraphAnalysis AnalyzeGraphSparse(const Positions& positions, const BumpParams& bump,
                                  Lambda2WarmStart* lambda2 = nullptr);
 
+/// lambda2 alone on the sparse path: the pairs, the factor and Lanczos of AnalyzeGraphSparse,
+/// without the selected inversion. Warm-started from and updating `*lambda2` when non-null;
+/// 0 for fewer than two robots or a disconnected graph.
+double Lambda2Sparse(const Positions& positions, const BumpParams& bump,
+                     Lambda2WarmStart* lambda2 = nullptr);
+
 /// d(log D)/d x_k = tr(M^-1 dM/dx_k) (Jacobi's formula, section IV-A), in 1/m, from the edge
 /// factors of AnalyzeGraph: sum over edges (k, j) of psi'(d_kj) R_kj (x_k - x_j) / d_kj.
 /// Scans the whole list, O(edges).
