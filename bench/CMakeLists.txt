@@ -6,6 +6,18 @@ find_package(benchmark REQUIRED)
 # diagnostics the coordinator can publish (lambda2, the full pseudo-inverse). See docs/benchmarks.md.
 add_executable(swarm_bench_core core_bench.cpp)
 target_link_libraries(swarm_bench_core PRIVATE swarm::core benchmark::benchmark)
+# CHOLMOD (Debian libsuitesparse-dev) only for the factorization comparison beside Eigen's; core
+# itself is Eigen only. Without it the comparison's CHOLMOD half is left out.
+find_path(SWARM_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)
+find_library(SWARM_CHOLMOD_LIBRARY cholmod)
+if(SWARM_CHOLMOD_INCLUDE_DIR AND SWARM_CHOLMOD_LIBRARY)
+  target_include_directories(swarm_bench_core PRIVATE ${SWARM_CHOLMOD_INCLUDE_DIR})
+  target_link_libraries(swarm_bench_core PRIVATE ${SWARM_CHOLMOD_LIBRARY})
+  target_compile_definitions(swarm_bench_core PRIVATE SWARM_BENCH_CHOLMOD=1)
+else()
+  message(STATUS "CHOLMOD not found: swarm_bench_core compares Eigen's factorizations only")
+  target_compile_definitions(swarm_bench_core PRIVATE SWARM_BENCH_CHOLMOD=0)
+endif()
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _swarm_bench_config)
 # Recorded in the benchmark's context block so a result file says how it was built.
 target_compile_definitions(swarm_bench_core PRIVATE

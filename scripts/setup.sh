@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libsuitesparse-dev  # CHOLMOD: bench/core_bench.cpp's factorization comparison (core is Eigen only)
   cyclonedds-dev cyclonedds-tools
   python3 python3-matplotlib jq python3-yaml
   iproute2 systemd  # multi-host tests: ip netns/veth/tc; systemd-analyze checks emitted units
