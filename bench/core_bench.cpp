@@ -32,7 +32,7 @@
 ///                           simplicial LDL^T with its AMD: the comparison behind core's choice.
 ///
 /// Counters: pose_frame_bytes and connectivity_bytes, the XCDR1 sizes of one PoseFrame and one
-/// Connectivity message of the configuration (from the IDL layout, encapsulation header included).
+/// Connectivity message of the configuration, as Cyclone serializes them (see PoseFrameBytes).
 ///
 /// Reproduce: ./build/bin/swarm_bench_core --benchmark_repetitions=5
 ///            --benchmark_report_aggregates_only=true
@@ -105,16 +105,16 @@ bool ReachesAll(const swarm::Positions& x, double rho2_m) {
   return count == n;
 }
 
-// XCDR1 sizes from idl/swarm.idl, 4-byte encapsulation header included (alignment counts from
-// the body's start). PoseFrame: tick, stamp (16), sequence length (4), then RobotPose {int32 id,
-// 3 doubles, boolean}: 29 bytes for the first, 32 for each further one (the id realigns to 4,
-// the doubles to 8). Connectivity: tick, stamp, connected, 4 doubles aligned to 8, sequence
-// length: 60; EdgeFactor {int32, int32, double}: 20 for the first, 16 for each further one.
-double PoseFrameBytes(Eigen::Index robots) {
-  return 4.0 + (robots == 0 ? 20.0 : 17.0 + 32.0 * static_cast<double>(robots));
-}
+// Serialized sizes from idl/swarm.idl (XCDR1, alignment counted from the body's start), with the
+// 4-byte encapsulation header and Cyclone's padding of the body to a multiple of 4. PoseFrame:
+// tick, stamp (16), sequence length (4), then RobotPose {int32 id, 3 doubles, boolean}: 29 bytes
+// for the first, 32 for each further one (the id realigns to 4, the doubles to 8). Connectivity:
+// tick, stamp, connected, 4 doubles aligned to 8, sequence length: 60; EdgeFactor {int32, int32,
+// double}: 20 for the first, 16 for each further one. Checked against Cyclone DDS 0.10.2
+// (dds_takecdr of written samples) for 0, 1, 2, 7 and 1000 entries.
+double PoseFrameBytes(Eigen::Index robots) { return 24.0 + 32.0 * static_cast<double>(robots); }
 double ConnectivityBytes(std::size_t edges) {
-  return 4.0 + (edges == 0 ? 60.0 : 64.0 + 16.0 * static_cast<double>(edges));
+  return edges == 0 ? 64.0 : 68.0 + 16.0 * static_cast<double>(edges);
 }
 
 /// One benchmark configuration: a connected random swarm of N unicycles with goals.
@@ -216,32 +216,33 @@ void AddGraphCounters(benchmark::State& state, const Fixture& f) {
   state.counters["connectivity_bytes"] = ConnectivityBytes(f.terms.edges.size());
 }
 
-void BM_CoordinatorTick(benchmark::State& state) {
+// `terms(positions, params)` on the fixture's configuration, with the graph's counters.
+template <typename Terms>
+void TermsOf(benchmark::State& state, const Terms& terms) {
   const Fixture& f = FixtureFor(static_cast<int>(state.range(0)));
-  const swarm::ControllerParams& params = f.scenario.controller;
   for (auto _ : state) {
-    swarm::ConnectivityTerms terms = swarm::ComputeConnectivityTerms(f.positions, params);
-    benchmark::DoNotOptimize(terms);
+    auto result = terms(f.positions, f.scenario.controller);
+    benchmark::DoNotOptimize(result);
   }
   AddGraphCounters(state, f);
+}
+
+void BM_CoordinatorTick(benchmark::State& state) {
+  TermsOf(state, [](const swarm::Positions& x, const swarm::ControllerParams& p) {
+    return swarm::ComputeConnectivityTerms(x, p);
+  });
 }
 
 void BM_TermsDense(benchmark::State& state) {
-  const Fixture& f = FixtureFor(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    swarm::GraphAnalysis a = swarm::AnalyzeGraphDense(f.positions, f.scenario.controller.bump);
-    benchmark::DoNotOptimize(a);
-  }
-  AddGraphCounters(state, f);
+  TermsOf(state, [](const swarm::Positions& x, const swarm::ControllerParams& p) {
+    return swarm::AnalyzeGraphDense(x, p.bump);
+  });
 }
 
 void BM_TermsSparse(benchmark::State& state) {
-  const Fixture& f = FixtureFor(static_cast<int>(state.range(0)));
-  for (auto _ : state) {
-    swarm::GraphAnalysis a = swarm::AnalyzeGraphSparse(f.positions, f.scenario.controller.bump);
-    benchmark::DoNotOptimize(a);
-  }
-  AddGraphCounters(state, f);
+  TermsOf(state, [](const swarm::Positions& x, const swarm::ControllerParams& p) {
+    return swarm::AnalyzeGraphSparse(x, p.bump);
+  });
 }
 
 void BM_Laplacian(benchmark::State& state) {
