@@ -441,14 +441,19 @@ void GrowthDense(benchmark::internal::Benchmark* b) {
   for (int n : {64, 256, 1024, 2048}) b->Arg(n);
   b->ArgName("N");
 }
+// Where the sparse path overtakes the dense one (kSparseGraphMinRobots).
+void Crossover(benchmark::internal::Benchmark* b) {
+  for (int n : {8, 16, 32, 48, 96, 128, 192}) b->Arg(n);
+  b->ArgName("N");
+}
 void SizesAndGrowth(benchmark::internal::Benchmark* b) {
   for (int n : {4, 16, 64, 256, 1024, 4096, 10000, 30000, 100000}) b->Arg(n);
   b->ArgName("N");
 }
 
 BENCHMARK(BM_CoordinatorTick)->Apply(SizesAndGrowth)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TermsDense)->Apply(GrowthDense)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_TermsSparse)->Apply(Growth)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TermsDense)->Apply(Crossover)->Apply(GrowthDense)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_TermsSparse)->Apply(Crossover)->Apply(Growth)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Laplacian)->Apply(Sizes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lambda2)->Apply(Sizes)->Arg(2048)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Lambda2SparseCold)->Apply(Growth)->Unit(benchmark::kMicrosecond);

@@ -63,7 +63,7 @@ struct GraphAnalysis {
 /// Robot count from which AnalyzeGraph takes the sparse path. Below it the dense path runs,
 /// which is faster there and is bit for bit what the runtime computed before the sparse path
 /// existed (the shipped scenarios' runs and results depend on that); docs/benchmarks.md.
-inline constexpr Eigen::Index kSparseGraphMinRobots = 128;
+inline constexpr Eigen::Index kSparseGraphMinRobots = 64;
 
 /// Analyses the graph of the given positions (see GraphAnalysis): AnalyzeGraphDense below
 /// kSparseGraphMinRobots robots, AnalyzeGraphSparse from there on.
