@@ -3,6 +3,9 @@
 add_library(swarm_core
   src/bump.cpp
   src/graph.cpp
+  src/sparse_graph.cpp
+  src/lanczos.cpp
+  src/neighbour_grid.cpp
   src/potentials.cpp
   src/controller.cpp
   src/kinematics.cpp

@@ -96,6 +96,13 @@ SwarmState InitialState(const Scenario& scenario);
 Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
                      const Positions& positions, const ConnectivityTerms& terms);
 
+/// The same from a LocalIndex of these positions and terms (BuildLocalIndex): O(robot k's
+/// neighbours and edges), the same command bit for bit. For callers that compute many robots'
+/// commands from one tick's poses.
+Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& poses,
+                     const Positions& positions, const ConnectivityTerms& terms,
+                     const LocalIndex& index);
+
 /// The commands the actuators realise: ApplyActuatorLimits on each robot's command.
 std::vector<Command> ActuatedCommands(const Scenario& scenario,
                                       const std::vector<Command>& commands);
