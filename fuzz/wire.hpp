@@ -20,4 +20,10 @@ inline const Scenario& WireScenario() {
   return scenario;
 }
 
+/// WireScenario's id table, as the processes build it once per run.
+inline const IdIndex& WireIds() {
+  static const IdIndex ids(WireScenario());
+  return ids;
+}
+
 }  // namespace swarm::fuzz

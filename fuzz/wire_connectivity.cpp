@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   reader.Read<swarm_msg_Connectivity>(data, size, [&](const swarm_msg_Connectivity& wire) {
     const swarm::msg::Connectivity sample = swarm::msg::FromWire(wire);
     FUZZ_CHECK(sample.edges.size() == wire.edges._length, "FromWire copies every edge");
-    const auto terms = swarm::runtime::ReadConnectivity(scenario, sample);
+    const auto terms = swarm::runtime::ReadConnectivity(swarm::fuzz::WireIds(), sample);
     if (!terms) return;
     FUZZ_CHECK(!std::isnan(terms->log_det_m) && std::isfinite(terms->beta) &&
                    std::isfinite(terms->log_det_scale),

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   reader.Read<swarm_msg_PoseFrame>(data, size, [&](const swarm_msg_PoseFrame& wire) {
     const swarm::msg::PoseFrame frame = swarm::msg::FromWire(wire);
     FUZZ_CHECK(frame.poses.size() == wire.poses._length, "FromWire copies every entry");
-    const swarm::runtime::FrameReading r = swarm::runtime::ReadPoseFrame(scenario, frame);
+    const swarm::runtime::FrameReading r = swarm::runtime::ReadPoseFrame(scenario, swarm::fuzz::WireIds(), frame);
     FUZZ_CHECK(r.tick == frame.tick && r.stamp_ns == frame.stamp_ns, "tick and stamp kept");
     FUZZ_CHECK(r.poses.size() == scenario.robots.size() && r.present.size() == r.poses.size(),
                "one slot per robot");
@@ -24,6 +24,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const swarm::Pose2& p = r.poses[k];
       FUZZ_CHECK(std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad),
                  "a present pose is finite");
+      FUZZ_CHECK(std::abs(p.x_m) <= swarm::runtime::kArenaLimitM &&
+                     std::abs(p.y_m) <= swarm::runtime::kArenaLimitM,
+                 "a present pose is inside the arena limit");
       bool carried = false;  // some valid entry with this robot's id holds exactly this pose
       for (const swarm_msg_RobotPose& e : frame.poses) {
         carried |= e.id == scenario.robots[k].id && e.valid && e.x_m == p.x_m && e.y_m == p.y_m &&

@@ -1,10 +1,13 @@
 // A lockstep run of every shipped scenario as separate processes (`swarm run --lockstep`)
-// reproduces the in-process reference runner's trajectory to 1e-9 m at every tick.
+// writes the log.csv `swarm sim` writes, byte for byte (every tick, every column: poses, v, omega,
+// lambda2, D), and so the in-process reference runner's trajectory at every tick.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
 
+#include "support/files.hpp"
 #include "support/process.hpp"
 #include "support/run_log.hpp"
 #include "support/scenario_runs.hpp"
@@ -23,7 +26,7 @@ struct LockstepCase {
 
 class LockstepMatchesReference : public ::testing::TestWithParam<LockstepCase> {};
 
-TEST_P(LockstepMatchesReference, EveryTickWithin1e9) {
+TEST_P(LockstepMatchesReference, EveryTickAndColumnAsSwarmSim) {
   const LockstepCase& c = GetParam();
   const fs::path out = fs::temp_directory_path() /
                        ("swarm_lockstep_" + c.scenario + "_" + std::to_string(::getpid()));
@@ -50,6 +53,21 @@ TEST_P(LockstepMatchesReference, EveryTickWithin1e9) {
     }
   }
   RecordProperty("max_position_difference_m", std::to_string(worst));
+
+  // Every column of every row, as `swarm sim` writes it (commands of tick 0 included).
+  const fs::path sim_out = out / "sim";
+  const auto sim = testing::RunCommand(testing::Program("swarm") + " sim " + file + " --out " +
+                                       sim_out.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  std::istringstream ours(testing::ReadText(out / "log.csv"));
+  std::istringstream theirs(testing::ReadText(sim_out / "log.csv"));
+  std::size_t line_no = 1;
+  for (std::string a, b; std::getline(theirs, b); ++line_no) {
+    ASSERT_TRUE(std::getline(ours, a)) << "lockstep log.csv ends at line " << line_no;
+    ASSERT_EQ(a, b) << "log.csv line " << line_no << " differs from swarm sim's";
+  }
+  std::string extra;
+  EXPECT_FALSE(std::getline(ours, extra)) << "lockstep log.csv has more lines than swarm sim's";
   fs::remove_all(out);
 }
 

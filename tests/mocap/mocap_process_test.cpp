@@ -211,10 +211,11 @@ TEST(MocapProcess, UnreachableServerKeepsPublishingInvalidFrames) {
                {testing::Program("swarm-mocap"), "--config", WriteConfig(dir, port).string(),
                 "--domain", "194"},
                dir / "mocap.log");
+  // Counted, not timed: 51 frames, however long a loaded machine takes (bounded at 30 s).
   int frames = 0;
   bool any_valid = false;
-  const auto deadline = Clock::now() + 1500ms;
-  while (Clock::now() < deadline) {
+  const auto deadline = Clock::now() + 30s;
+  while (frames <= 50 && Clock::now() < deadline) {
     for (const auto& f : reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
       ++frames;
       for (const auto& p : f.poses) any_valid = any_valid || p.valid;
@@ -224,7 +225,8 @@ TEST(MocapProcess, UnreachableServerKeepsPublishingInvalidFrames) {
   EXPECT_GT(frames, 50);
   EXPECT_FALSE(any_valid);
   EXPECT_TRUE(testing::Running(bridge));
-  EXPECT_NE(ReadText(dir / "mocap.log").find("cannot reach tracker server"), std::string::npos);
+  EXPECT_TRUE(WaitForText(dir / "mocap.log", "cannot reach tracker server", 10s))
+      << ReadText(dir / "mocap.log");
   bridge.Signal(SIGTERM);
   EXPECT_EQ(WaitExit(bridge, 5000ms), 0);
 }

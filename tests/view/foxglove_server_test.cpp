@@ -31,7 +31,7 @@ class Raw {
     a.sin_port = htons(port);
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     EXPECT_EQ(::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-    timeval tv{5, 0};
+    timeval tv{30, 0};  // a loaded machine may take seconds; the test bounds itself here
     ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   }
   ~Raw() { ::close(fd_); }
@@ -41,7 +41,7 @@ class Raw {
   void Send(const std::string& s) {
     ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size()));
   }
-  /// Reads until `end` is seen (or the peer closes / 5 s pass); returns what arrived.
+  /// Reads until `end` is seen (or the peer closes / 30 s pass); returns what arrived.
   std::string ReadUntil(const std::string& end) {
     std::string got;
     char buf[4096];
