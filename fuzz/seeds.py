@@ -106,13 +106,19 @@ write("wire_pose_frame", "bad-entries", pose_frame(False, False, 8, [
     (4, 1.0, 2.0, 3.0, 1), (4, 5.0, 6.0, 7.0, 1)]))
 
 
-def connectivity(big, connected, log_det, edges):
+def connectivity(big, connected, log_det, edges, step=(1.0, 1.0, 0, 0, 1)):
     c = Cdr(big)
     c.put("Q", 11)
     c.put("q", 123456789)
     c.put("B", connected)
     for v in (log_det, 0.3, -0.5, -0.5):  # log D, lambda2, beta, log_det_scale
         c.put("d", v)
+    saturation, guard, shortenings, connectivity_shortenings, feasible = step
+    c.put("d", saturation)
+    c.put("d", guard)
+    c.put("i", shortenings)
+    c.put("i", connectivity_shortenings)
+    c.put("B", feasible)
     c.put("I", len(edges))
     for i, j, r in edges:
         c.put("i", i)
@@ -125,6 +131,10 @@ write("wire_connectivity", "edges-le", connectivity(False, 1, 1.5, [(3, 1, 0.9),
 write("wire_connectivity", "disconnected-be", connectivity(True, 0, float("-inf"), []))
 write("wire_connectivity", "unknown-robot", connectivity(False, 1, 1.5, [(3, 77, 0.9)]))
 write("wire_connectivity", "self-edge", connectivity(False, 1, 1.5, [(9, 9, 0.9)]))
+write("wire_connectivity", "guarded-le",
+      connectivity(False, 1, 1.5, [(3, 1, 0.9)], (0.75, 0.25, 2, 1, 1)))
+write("wire_connectivity", "step-out-of-range",
+      connectivity(False, 1, 1.5, [(3, 1, 0.9)], (1.5, float("nan"), 1, 2, 1)))
 
 
 def command(big, robot, values):

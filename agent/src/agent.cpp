@@ -81,15 +81,15 @@ void Agent::TakePoses(std::int64_t now_ns) {
 void Agent::TakeConnectivity(std::int64_t now_ns) {
   connectivity_reader_.take([&](const swarm_msg_Connectivity& w, const dds_sample_info_t&) {
     const msg::Connectivity sample = msg::FromWire(w);
-    auto terms = runtime::ReadConnectivity(ids_, sample);
-    if (!terms) {
+    auto reading = runtime::ReadConnectivity(ids_, sample);
+    if (!reading) {
       if (const auto n = bad_connectivity_.Count(now_ns)) {
         spdlog::warn("dropped {} connectivity sample(s) that fail validation (tick {})", n,
                      sample.tick);
       }
       return;
     }
-    connectivity_ = HeldConnectivity{sample.tick, std::move(*terms), now_ns};
+    connectivity_ = HeldConnectivity{sample.tick, std::move(*reading), now_ns};
   });
 }
 
@@ -141,8 +141,11 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
     Publish(k, Command{});
     return;
   }
-  const Command cmd =
-      RobotCommand(scenario_, index_, r.poses, PositionsOf(r.poses), connectivity_->terms);
+  // Scaled exactly as the in-process runner scales it (1: the raw command bit for bit).
+  const Command cmd = ScaleCommand(
+      scenario_, index_,
+      RobotCommand(scenario_, index_, r.poses, PositionsOf(r.poses), connectivity_->reading.terms),
+      connectivity_->reading.step.Factor());
   Publish(k, cmd);
   spdlog::debug("tick {}: vx {} vy {} v {} omega {}", k, cmd.vx_mps, cmd.vy_mps, cmd.v_mps,
                 cmd.omega_radps);

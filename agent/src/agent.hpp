@@ -1,7 +1,8 @@
 #pragma once
 /// @file The agent loop of docs/runtime.md: robot K's controller as a process. It holds the
-/// newest PoseFrame and Connectivity, answers each tick k once both are for k, and commands
-/// zero velocity when its data is stale, incomplete or when it is stopped.
+/// newest PoseFrame and Connectivity, answers each tick k once both are for k with its own
+/// command scaled by the sample's step factor (ScaleCommand), and commands zero velocity when
+/// its data is stale, incomplete or when it is stopped.
 
 #include <cstdint>
 #include <optional>
@@ -52,7 +53,7 @@ class Agent {
   };
   struct HeldConnectivity {
     std::uint64_t tick = 0;
-    ConnectivityTerms terms;
+    runtime::ConnectivityReading reading;  ///< The terms and the tick's step factor.
     std::int64_t received_ns = 0;
   };
 

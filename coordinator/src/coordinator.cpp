@@ -7,6 +7,7 @@
 
 #include "rivals.hpp"
 #include "swarm/core/controller.hpp"
+#include "swarm/core/step_scale.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/exit_codes.hpp"
 #include "swarm/runtime/topics.hpp"
@@ -106,10 +107,13 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
       ComputeCoordinatorTerms(x, scenario_.controller, lambda2_state_);
   const ConnectivityTerms& terms = computed.terms;
   const double lambda2 = computed.lambda2;
+  // The runner's decision for this tick, from the same poses and terms (docs/runtime.md).
+  const StepScale step = ComputeStepScale(scenario_, frame.poses, terms);
   const msg::Connectivity sample =
-      runtime::MakeConnectivity(scenario_, frame.tick, frame.stamp_ns, terms, lambda2);
+      runtime::MakeConnectivity(scenario_, frame.tick, frame.stamp_ns, terms, lambda2, step);
   writer_.write(msg::WireView(sample));
   ++stats_.published;
+  CountStep(frame.tick, step);
 
   // D <= alpha: the barrier failed (log D = -inf when disconnected, so alpha = 0 works too).
   const bool lost =
@@ -125,6 +129,25 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
     }
     have_state_ = true;
     lost_ = lost;
+  }
+}
+
+void Coordinator::CountStep(std::uint64_t tick, const StepScale& step) {
+  if (step.saturation < 1.0) ++stats_.saturated;
+  if (step.shortenings > 0) {
+    ++stats_.shortened;
+    stats_.shortenings += static_cast<std::uint64_t>(step.shortenings);
+    spdlog::debug("tick {}: guard shortened the step {} time(s) ({} for connectivity): s = {}",
+                  tick, step.shortenings, step.connectivity_shortenings, step.Factor());
+  }
+  if (!step.feasible) {
+    ++stats_.infeasible;
+    if (const auto n = infeasible_steps_.Count(runtime::MonotonicNs())) {
+      spdlog::warn(
+          "tick {}: not even a zero step keeps D above the guard's floor (scripted robots "
+          "drive the swarm across it); {} such tick(s) since the last warning",
+          tick, n);
+    }
   }
 }
 
@@ -149,7 +172,11 @@ int Coordinator::Run() {
     return std::to_string(stats_.frames.load()) + " frames, " +
            std::to_string(stats_.published.load()) + " connectivity samples, " +
            std::to_string(stats_.incomplete.load()) + " skipped, " +
-           std::to_string(poses_.drops().Total()) + " rejected";
+           std::to_string(poses_.drops().Total()) + " rejected; " +
+           std::to_string(stats_.saturated.load()) + " saturated, " +
+           std::to_string(stats_.shortenings.load()) + " guard shortenings in " +
+           std::to_string(stats_.shortened.load()) + " ticks, " +
+           std::to_string(stats_.infeasible.load()) + " infeasible";
   };
   for (;;) {
     LogMatches();

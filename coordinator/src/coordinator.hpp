@@ -2,7 +2,8 @@
 /// @file The coordinator of the distributed runtime (docs/runtime.md, step 2): for every complete
 /// PoseFrame(k) it computes the terms and lambda2 (ComputeCoordinatorTerms, lambda2 warm-started
 /// from the previous frame's eigenvector on the sparse path) and publishes Connectivity(k)
-/// (same tick, pose stamp copied) on the exclusive-ownership topic with its strength. Frames with
+/// (same tick, pose stamp copied, with the tick's step factor: ComputeStepScale, as in the
+/// in-process runner) on the exclusive-ownership topic with its strength. Frames with
 /// a missing, invalid or non-finite pose get no sample (rate-limited warning); frames the pose
 /// intake rejects (another world's, ticks outside the run) are not seen at all. Ends on
 /// RunControl finished/aborted or on a stop.
@@ -54,6 +55,11 @@ struct CoordinatorStats {
   std::atomic<std::uint64_t> frames{0};      ///< Pose frames taken.
   std::atomic<std::uint64_t> published{0};   ///< Connectivity samples written.
   std::atomic<std::uint64_t> incomplete{0};  ///< Frames skipped (not Complete()).
+  // The step factors published (StepScale; the recorder's summary.json has the same measures).
+  std::atomic<std::uint64_t> saturated{0};    ///< Samples with common saturation s < 1.
+  std::atomic<std::uint64_t> shortenings{0};  ///< The guard's halvings, summed over samples.
+  std::atomic<std::uint64_t> shortened{0};    ///< Samples the guard shortened.
+  std::atomic<std::uint64_t> infeasible{0};   ///< Samples where not even a zero step was safe.
 };
 
 class Coordinator {
@@ -79,6 +85,8 @@ class Coordinator {
   /// only; afterwards logs the others once.
   bool CheckRivals();
   void OnFrame(const runtime::FrameReading& frame);
+  /// Counts and logs tick `tick`'s step factor (a warning, rate-limited, when infeasible).
+  void CountStep(std::uint64_t tick, const StepScale& step);
   void LogMatches();
 
   runtime::Bus& bus_;
@@ -102,6 +110,7 @@ class Coordinator {
   bool have_state_ = false;
   bool lost_ = false;
   runtime::RateLimited bad_frames_;
+  runtime::RateLimited infeasible_steps_;
   std::uint32_t pose_writers_ = 0;
   std::uint32_t connectivity_readers_ = 0;
 };

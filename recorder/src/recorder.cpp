@@ -47,9 +47,9 @@ void RowAssembler::AddFrame(std::uint64_t tick, const std::vector<Pose2>& poses)
   frames_[tick] = poses;
 }
 
-void RowAssembler::AddConnectivity(std::uint64_t tick, const ConnectivityTerms& terms) {
+void RowAssembler::AddConnectivity(std::uint64_t tick, runtime::ConnectivityReading reading) {
   if (last_row_ && tick <= *last_row_) return;
-  connectivity_[tick] = terms;
+  connectivity_[tick] = std::move(reading);
 }
 
 void RowAssembler::AddCommand(int index, std::uint64_t tick, const Command& command) {
@@ -74,11 +74,14 @@ sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
 
   bool incomplete = false;
   ConnectivityTerms terms;
+  StepScale step;
   if (auto c = connectivity_.find(k); c != connectivity_.end()) {
-    terms = std::move(c->second);
+    terms = std::move(c->second.terms);
+    step = c->second.step;
   } else {
-    // Same function and input as the coordinator, so the same log D and beta.
+    // Same functions and input as the coordinator, so the same log D, beta and step factor.
     terms = ComputeConnectivityTerms(x, scenario_.controller);
+    step = ComputeStepScale(scenario_, poses, terms);
     ++missing_connectivity_;
     incomplete = true;
   }
@@ -115,6 +118,7 @@ sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
   record.beta = terms.beta;
   record.lambda2 = diag.lambda2;
   record.min_pair_distance_m = diag.min_pair_distance_m;
+  record.step = step;
   record.poses = std::move(poses);
   last_row_ = k;
   if (incomplete) ++incomplete_rows_;
@@ -246,8 +250,8 @@ void Recorder::TakeAll() {
   connectivity_reader_.take([&](const swarm_msg_Connectivity& w, const dds_sample_info_t& info) {
     run_file_.Connectivity(w, wall_ns, SourceNs(info));
     const msg::Connectivity sample = msg::FromWire(w);
-    if (auto terms = runtime::ReadConnectivity(ids_, sample)) {
-      rows_.AddConnectivity(sample.tick, *terms);
+    if (auto reading = runtime::ReadConnectivity(ids_, sample)) {
+      rows_.AddConnectivity(sample.tick, std::move(*reading));
     } else {
       ++bad;
     }
@@ -266,9 +270,10 @@ void Recorder::TakeAll() {
   scenario_reader_.take([&](const swarm_msg_ScenarioDoc& d, const dds_sample_info_t& info) {
     run_file_.ScenarioDoc(d, wall_ns, SourceNs(info));
   });
-  const auto end = run_end_.Poll([&](const swarm_msg_RunControl& rc, const dds_sample_info_t& info) {
-    run_file_.RunControl(rc, wall_ns, SourceNs(info));
-  });
+  const auto end =
+      run_end_.Poll([&](const swarm_msg_RunControl& rc, const dds_sample_info_t& info) {
+        run_file_.RunControl(rc, wall_ns, SourceNs(info));
+      });
   if (end && !end_) {
     end_ = end;
     spdlog::info("run {} at tick {}", end_->Describe(), end_->tick);

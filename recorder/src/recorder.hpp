@@ -1,7 +1,8 @@
 #pragma once
 /// @file The recorder loop: reads every pose frame, connectivity sample and command of a run
 /// and writes log.csv and summary.json in the reference runner's format (sim/record.hpp), one
-/// row per pose frame k with the commands of tick k as the actuators realise them, and
+/// row per pose frame k with the commands of tick k as the actuators realise them and the step
+/// factor Connectivity(k) carried (summary.json's saturation and guard measures), and
 /// run.mcap (every sample of every topic it accepts, and the rows; runlog/run_file.hpp).
 ///
 /// Completeness: summary.json counts the run's ticks that have no row (missing_ticks, with
@@ -28,6 +29,7 @@
 #include "swarm/runtime/ready.hpp"
 #include "swarm/runtime/run_end.hpp"
 #include "swarm/runtime/signals.hpp"
+#include "swarm/runtime/wire.hpp"
 #include "swarm/sim/record.hpp"
 
 namespace swarm::recorder {
@@ -53,7 +55,8 @@ class RowAssembler {
   RowAssembler(const Scenario& scenario, std::uint64_t command_timeout_ticks, bool strict = false);
 
   void AddFrame(std::uint64_t tick, const std::vector<Pose2>& poses);
-  void AddConnectivity(std::uint64_t tick, const ConnectivityTerms& terms);
+  /// The coordinator's terms and step factor for tick `tick`.
+  void AddConnectivity(std::uint64_t tick, runtime::ConnectivityReading reading);
   void AddCommand(int index, std::uint64_t tick, const Command& command);
 
   /// Emits, in tick order, every row that is complete, or that is forced because frame k+2
@@ -85,7 +88,7 @@ class RowAssembler {
 
   const Scenario& scenario_;
   std::map<std::uint64_t, std::vector<Pose2>> frames_;
-  std::map<std::uint64_t, ConnectivityTerms> connectivity_;
+  std::map<std::uint64_t, runtime::ConnectivityReading> connectivity_;
   std::vector<std::map<std::uint64_t, Command>> commands_;  ///< per robot index, by tick
   std::uint64_t command_timeout_ticks_;
   bool strict_;

@@ -42,6 +42,12 @@ const JsonSchema kConnectivity{"swarm.msg.Connectivity", R"j({
     "lambda2": )j" SWARM_NUMBER R"j(algebraic connectivity"},
     "beta": )j" SWARM_NUMBER R"j(beta(x) of section IV-A"},
     "log_det_scale": )j" SWARM_NUMBER R"j(dV/d(log D)"},
+    "step": {"type": "object", "description": "the factor s = saturation * guard the agents scale tick k's commands by", "properties": {
+      "saturation": )j" SWARM_NUMBER R"j(common saturation's factor, in [0, 1]; 1 without it"},
+      "guard": )j" SWARM_NUMBER R"j(the guard's backtracking factor, in [0, 1]; 1 without it"},
+      "shortenings": {"type": "integer", "description": "halvings the guard made"},
+      "connectivity_shortenings": {"type": "integer", "description": "of those, forced by a predicted D"},
+      "feasible": {"type": "boolean", "description": "false: not even a zero step was safe"}}},
     "edges": {"type": "array", "items": {"type": "object", "properties": {
       "i": {"type": "integer"}, "j": {"type": "integer"},
       "resistance": )j" SWARM_NUMBER R"j(effective resistance R_ij"}}}}
@@ -158,7 +164,11 @@ std::string ConnectivityJson(const swarm_msg_Connectivity& c) {
   j.BeginObject().Key("tick").UInt(c.tick).Key("pose_stamp_ns").Int(c.pose_stamp_ns);
   j.Key("connected").Bool(c.connected).Key("log_det_m").Number(c.log_det_m);
   j.Key("lambda2").Number(c.lambda2).Key("beta").Number(c.beta);
-  j.Key("log_det_scale").Number(c.log_det_scale).Key("edges").BeginArray();
+  j.Key("log_det_scale").Number(c.log_det_scale).Key("step").BeginObject();
+  j.Key("saturation").Number(c.step.saturation).Key("guard").Number(c.step.guard);
+  j.Key("shortenings").Int(c.step.shortenings);
+  j.Key("connectivity_shortenings").Int(c.step.connectivity_shortenings);
+  j.Key("feasible").Bool(c.step.feasible).EndObject().Key("edges").BeginArray();
   for (std::uint32_t i = 0; i < c.edges._length; ++i) {
     const swarm_msg_EdgeFactor& e = c.edges._buffer[i];
     j.BeginObject().Key("i").Int(e.i).Key("j").Int(e.j);

@@ -52,7 +52,7 @@ FrameReading ReadPoseFrame(const Scenario& scenario, const IdIndex& ids,
 
 msg::Connectivity MakeConnectivity(const Scenario& scenario, std::uint64_t tick,
                                    std::int64_t pose_stamp_ns, const ConnectivityTerms& terms,
-                                   double lambda2) {
+                                   double lambda2, const StepScale& step) {
   msg::Connectivity c;
   c.tick = tick;
   c.pose_stamp_ns = pose_stamp_ns;
@@ -61,6 +61,8 @@ msg::Connectivity MakeConnectivity(const Scenario& scenario, std::uint64_t tick,
   c.lambda2 = lambda2;
   c.beta = terms.beta;
   c.log_det_scale = terms.log_det_scale;
+  c.step = {step.saturation, step.guard, step.shortenings, step.connectivity_shortenings,
+            step.feasible};
   c.edges.reserve(terms.edges.size());
   for (const EdgeFactor& e : terms.edges) {
     c.edges.push_back({scenario.robots[e.i].id, scenario.robots[e.j].id, e.resistance});
@@ -68,9 +70,10 @@ msg::Connectivity MakeConnectivity(const Scenario& scenario, std::uint64_t tick,
   return c;
 }
 
-std::optional<ConnectivityTerms> ReadConnectivity(const IdIndex& ids,
-                                                  const msg::Connectivity& sample) {
-  ConnectivityTerms t;
+std::optional<ConnectivityReading> ReadConnectivity(const IdIndex& ids,
+                                                    const msg::Connectivity& sample) {
+  ConnectivityReading r;
+  ConnectivityTerms& t = r.terms;
   t.connected = sample.connected;
   t.log_det_m = sample.log_det_m;  // -inf is meaningful (disconnected)
   t.beta = sample.beta;
@@ -78,6 +81,13 @@ std::optional<ConnectivityTerms> ReadConnectivity(const IdIndex& ids,
   if (std::isnan(t.log_det_m) || !std::isfinite(t.beta) || !std::isfinite(t.log_det_scale)) {
     return std::nullopt;
   }
+  const swarm_msg_StepScale& s = sample.step;
+  // Written as "in range" so that NaN fails too.
+  if (!(s.saturation >= 0.0 && s.saturation <= 1.0 && s.guard >= 0.0 && s.guard <= 1.0) ||
+      s.connectivity_shortenings < 0 || s.shortenings < s.connectivity_shortenings) {
+    return std::nullopt;
+  }
+  r.step = {s.saturation, s.guard, s.shortenings, s.connectivity_shortenings, s.feasible};
   t.edges.reserve(sample.edges.size());
   for (const swarm_msg_EdgeFactor& e : sample.edges) {
     const auto i = ids(e.i);
@@ -85,7 +95,7 @@ std::optional<ConnectivityTerms> ReadConnectivity(const IdIndex& ids,
     if (!i || !j || *i == *j || !std::isfinite(e.resistance)) return std::nullopt;
     t.edges.push_back({std::min(*i, *j), std::max(*i, *j), e.resistance});
   }
-  return t;
+  return r;
 }
 
 swarm_msg_Command MakeCommand(int robot_id, std::uint64_t tick, const Command& command) {

@@ -138,11 +138,17 @@ TEST(RunFileTopics, WireSamplesKeepEveryField) {
   c.lambda2 = 0.125;
   c.beta = -1.5;
   c.log_det_scale = -1.0;
+  c.step = {0.5, 0.25, 2, 1, false};
   c.edges._buffer = edges;
   c.edges._length = c.edges._maximum = 1;
   const nlohmann::json cj = nlohmann::json::parse(ConnectivityJson(c));
   EXPECT_EQ(cj["edges"][0]["resistance"], 0.75);
   EXPECT_EQ(cj["lambda2"], 0.125);
+  EXPECT_EQ(cj["step"]["saturation"], 0.5);
+  EXPECT_EQ(cj["step"]["guard"], 0.25);
+  EXPECT_EQ(cj["step"]["shortenings"], 2);
+  EXPECT_EQ(cj["step"]["connectivity_shortenings"], 1);
+  EXPECT_EQ(cj["step"]["feasible"], false);
 
   const nlohmann::json cmd =
       nlohmann::json::parse(CommandJson(swarm_msg_Command{3, 8, 0.1, 0.2, 0.3, 0.4}));

@@ -357,8 +357,9 @@ TEST(SimworldTest, LockstepBinariesWithCoordinatorMatchReferenceRunner) {
       const Positions x = PositionsOf(f.poses);
       for (int i = 0; i < static_cast<int>(s.robots.size()); ++i) {
         if (s.robots[i].script) continue;
+        const Command raw = RobotCommand(s, i, f.poses, x, ct->terms);
         peer.commands.write(
-            runtime::MakeCommand(s.robots[i].id, next, RobotCommand(s, i, f.poses, x, *ct)));
+            runtime::MakeCommand(s.robots[i].id, next, ScaleCommand(s, i, raw, ct->step.Factor())));
       }
       ++next;
     }

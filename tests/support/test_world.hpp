@@ -79,10 +79,15 @@ class TestWorld {
   }
   /// Connectivity(k) as the coordinator computes it from `poses`.
   void PublishConnectivity(std::uint64_t k, const std::vector<Pose2>& poses) {
+    PublishConnectivity(k, poses, ComputeStepScale(scenario, poses, Terms(poses)));
+  }
+  /// Connectivity(k) with the coordinator's terms for `poses` and the step factor `step`.
+  void PublishConnectivity(std::uint64_t k, const std::vector<Pose2>& poses,
+                           const StepScale& step) {
     const Positions x = PositionsOf(poses);
-    const ConnectivityTerms terms = ComputeConnectivityTerms(x, scenario.controller);
     const double lambda2 = sim::Diagnose(x, scenario.controller.bump).lambda2;
-    const msg::Connectivity c = runtime::MakeConnectivity(scenario, k, 0, terms, lambda2);
+    const msg::Connectivity c =
+        runtime::MakeConnectivity(scenario, k, 0, Terms(poses), lambda2, step);
     connectivity_writer.write(msg::WireView(c));
   }
   void PublishTick(std::uint64_t k, const std::vector<Pose2>& poses) {
@@ -93,9 +98,11 @@ class TestWorld {
     run_control_writer.write(swarm_msg_RunControl{tick, static_cast<std::int32_t>(state)});
   }
 
-  /// Core's command of robot index `i` for these poses.
+  /// Core's command of robot index `i` for these poses, scaled by the tick's step factor.
   Command Expected(int i, const std::vector<Pose2>& poses) const {
-    return RobotCommand(scenario, i, poses, PositionsOf(poses), Terms(poses));
+    const ConnectivityTerms terms = Terms(poses);
+    return ScaleCommand(scenario, i, RobotCommand(scenario, i, poses, PositionsOf(poses), terms),
+                        ComputeStepScale(scenario, poses, terms).Factor());
   }
 
   /// Takes commands (kept in `received`) until one satisfies `pred`; nullopt on timeout.

@@ -1,8 +1,8 @@
 #pragma once
 /// @file Owned C++ mirrors of the generated C wire types (swarm.h) that carry sequences or
 /// strings, and the conversions both ways. The fixed-size types (swarm_msg_RobotPose,
-/// swarm_msg_EdgeFactor, swarm_msg_Command, swarm_msg_RunControl) are trivially copyable and
-/// are used as they are. Units and frames: see idl/swarm.idl.
+/// swarm_msg_EdgeFactor, swarm_msg_StepScale, swarm_msg_Command, swarm_msg_RunControl) are
+/// trivially copyable and are used as they are. Units and frames: see idl/swarm.idl.
 
 #include <cstdint>
 #include <string>
@@ -28,6 +28,7 @@ struct Connectivity {
   double lambda2 = 0.0;
   double beta = 0.0;
   double log_det_scale = 0.0;
+  swarm_msg_StepScale step{1.0, 1.0, 0, 0, true};  ///< No factor: neither saturation nor guard.
   std::vector<swarm_msg_EdgeFactor> edges;
 };
 
@@ -44,8 +45,8 @@ inline PoseFrame FromWire(const swarm_msg_PoseFrame& w) {
   return m;
 }
 inline Connectivity FromWire(const swarm_msg_Connectivity& w) {
-  Connectivity m{w.tick,   w.pose_stamp_ns, w.connected,     w.log_det_m,
-                 w.lambda2, w.beta,         w.log_det_scale, {}};
+  Connectivity m{w.tick, w.pose_stamp_ns, w.connected, w.log_det_m, w.lambda2,
+                 w.beta, w.log_det_scale, w.step,      {}};
   m.edges.assign(w.edges._buffer, w.edges._buffer + w.edges._length);
   return m;
 }
@@ -73,6 +74,7 @@ inline swarm_msg_Connectivity WireView(const Connectivity& m) {
   w.lambda2 = m.lambda2;
   w.beta = m.beta;
   w.log_det_scale = m.log_det_scale;
+  w.step = m.step;
   w.edges._maximum = w.edges._length = static_cast<uint32_t>(m.edges.size());
   w.edges._buffer = const_cast<swarm_msg_EdgeFactor*>(m.edges.data());
   w.edges._release = false;

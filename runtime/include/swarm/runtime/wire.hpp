@@ -39,15 +39,24 @@ msg::PoseFrame MakePoseFrame(const Scenario& scenario, std::uint64_t tick, std::
 FrameReading ReadPoseFrame(const Scenario& scenario, const IdIndex& ids,
                            const msg::PoseFrame& frame);
 
-/// The coordinator's sample for tick `tick`. Edge factors carry robot ids.
+/// The coordinator's sample for tick `tick`: its terms, lambda2 and the step factor `step` it
+/// computed for the tick (ComputeStepScale). Edge factors carry robot ids.
 msg::Connectivity MakeConnectivity(const Scenario& scenario, std::uint64_t tick,
                                    std::int64_t pose_stamp_ns, const ConnectivityTerms& terms,
-                                   double lambda2);
+                                   double lambda2, const StepScale& step);
 
-/// The terms of a connectivity sample in scenario indices; nullopt when it names an unknown
-/// robot or carries a non-finite factor (a sample from another scenario or a corrupt writer).
-std::optional<ConnectivityTerms> ReadConnectivity(const IdIndex& ids,
-                                                  const msg::Connectivity& sample);
+/// A connectivity sample in scenario indices.
+struct ConnectivityReading {
+  ConnectivityTerms terms;
+  StepScale step;  ///< Agents send ScaleCommand(..., step.Factor()).
+};
+
+/// The terms and step factor of a connectivity sample; nullopt when it names an unknown robot,
+/// carries a non-finite factor, or a step outside its range (saturation or guard not in [0, 1],
+/// shortenings < 0 or fewer than its connectivity shortenings): a sample from another scenario
+/// or a corrupt writer.
+std::optional<ConnectivityReading> ReadConnectivity(const IdIndex& ids,
+                                                    const msg::Connectivity& sample);
 
 /// Robot `robot_id`'s command for tick `tick`.
 swarm_msg_Command MakeCommand(int robot_id, std::uint64_t tick, const Command& command);
