@@ -329,8 +329,9 @@ std::vector<Job> PlanJobs(const ReportOptions& o, const fs::path& out, const fs:
 
 std::vector<std::string> RunnerArgv(const ReportOptions& o, const Job& j, int domain) {
   const std::string exe = SelfExe().string();
-  // The study runs in-process whatever the runner: the distributed processes refuse common
-  // saturation and the guard until Connectivity(k) carries the step factor.
+  // The study runs in-process whatever the runner: 120 runs, each of which a lockstep `swarm
+  // run` reproduces bit for bit (tests/integration/lockstep_step_test.cpp), at a fraction of
+  // the cost.
   if (o.runner == "sim" || j.group == "study") {
     return {exe, "sim", j.scenario.string(), "--out", j.out.string(), "--quiet"};
   }

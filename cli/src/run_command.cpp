@@ -40,7 +40,6 @@
 
 #include "commands.hpp"
 #include "interrupt.hpp"
-#include "swarm/core/step_scale.hpp"
 #include "swarm/launch/group.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/topics.hpp"
@@ -168,13 +167,6 @@ int RunDistributed(const RunOptions& o) {
     return kExitBadInput;
   }
   const Scenario scenario = LoadScenarioFile(o.scenario);
-  if (NeedsStepScale(scenario)) {
-    std::fprintf(stderr,
-                 "swarm run: %s: limits.saturation: common and guard run only in `swarm sim` so "
-                 "far (the distributed processes do not apply the step factor yet)\n",
-                 o.scenario.c_str());
-    return kExitBadInput;
-  }
   const fs::path out = o.out_dir;
   const fs::path logs = out / "processes";
   fs::create_directories(logs);
@@ -296,15 +288,16 @@ int RunDistributed(const RunOptions& o) {
 CommandMain AddRunCommand(CLI::App& app) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Run a scenario as separate processes over DDS on this host (the world, "
-             "coordinator, one agent per robot, recorder); writes DIR/log.csv, "
-             "DIR/summary.json and DIR/processes/*.log; prints the summary. The world is "
-             "swarm-simworld (--world sim, default), or swarm-mocap: live motion capture "
-             "(--world mocap --mocap-config FILE; the run lasts the scenario's duration, then "
-             "the bridge is stopped and ends the run) or a recorded log.csv played back "
-             "(--world replay --replay LOG.csv|run.mcap [--speed X]; the run ends with the "
-             "log). With swarm-mocap every process reads the scenario file and the run is real "
-             "time.");
+      "run",
+      "Run a scenario as separate processes over DDS on this host (the world, "
+      "coordinator, one agent per robot, recorder); writes DIR/log.csv, "
+      "DIR/summary.json and DIR/processes/*.log; prints the summary. The world is "
+      "swarm-simworld (--world sim, default), or swarm-mocap: live motion capture "
+      "(--world mocap --mocap-config FILE; the run lasts the scenario's duration, then "
+      "the bridge is stopped and ends the run) or a recorded log.csv played back "
+      "(--world replay --replay LOG.csv|run.mcap [--speed X]; the run ends with the "
+      "log). With swarm-mocap every process reads the scenario file and the run is real "
+      "time.");
   cmd->add_option("scenario", opt->scenario, "Scenario file (YAML)")->required();
   cmd->add_option("--out", opt->out_dir, "Output directory (created)")->required();
   cmd->add_flag("--lockstep", opt->lockstep,

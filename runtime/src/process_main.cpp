@@ -34,10 +34,6 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
       spdlog::info("scenario '{}': {} robots, domain {}{}", loaded->scenario.name,
                    loaded->scenario.robots.size(), common.domain,
                    common.lockstep ? ", lockstep" : "");
-      if (const auto reason = UnsupportedScenario(loaded->scenario)) {
-        spdlog::error("{}", *reason);
-        return kExitBadInput;
-      }
     }
     ProcessContext context{bus, stop, peers, common, std::move(loaded)};
     const int rc = body(context);

@@ -7,7 +7,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "swarm/core/step_scale.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/scenario/load.hpp"
@@ -53,13 +52,6 @@ std::optional<LoadedScenario> ReceiveScenario(Bus& bus, double wait_s, const Sto
     waitset.wait(std::chrono::duration_cast<dds::Duration>(deadline - now));
   }
   return std::nullopt;
-}
-
-std::optional<std::string> UnsupportedScenario(const Scenario& scenario) {
-  if (!NeedsStepScale(scenario)) return std::nullopt;
-  return "scenario '" + scenario.name +
-         "': limits.saturation: common and guard run only in `swarm sim` so far, not in the "
-         "distributed runtime";
 }
 
 RobotIndex ControlledRobotIndex(const Scenario& scenario, int id,

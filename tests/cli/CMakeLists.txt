@@ -7,6 +7,7 @@ swarm_add_gtest(cli_swarm_sim_test
 add_dependencies(cli_swarm_sim_test swarm)
 swarm_add_gtest(cli_programs_test
   SOURCES programs_test.cpp
+  LIBS swarm::launch
   LABELS quick)
 add_dependencies(cli_programs_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder
                  swarm-view)

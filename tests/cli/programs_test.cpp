@@ -1,12 +1,17 @@
 // What every runtime program does with its command line, as a user meets it: --help, an
-// unknown flag, and a scenario file that is not there.
+// unknown flag, a scenario file that is not there, and one with common saturation and the guard.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "support/child.hpp"
 #include "support/process.hpp"
 
 namespace swarm {
@@ -14,6 +19,7 @@ namespace {
 
 using testing::Program;
 using testing::RunCommand;
+using namespace std::chrono_literals;
 
 struct ProgramCase {
   std::string name;
@@ -42,21 +48,33 @@ TEST_P(RuntimeProgram, MissingScenarioFileExitsTwoNamingIt) {
   EXPECT_NE(r.output.find(missing), std::string::npos) << r.output;
 }
 
-// Until Connectivity(k) carries the step factor, a scenario that needs one is refused rather
-// than run as if it did not (docs/controllers.md, "Saturation and the guard").
-TEST_P(RuntimeProgram, CommonSaturationOrGuardIsRefused) {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("swarm_programs_test_guard_" + GetParam().name + ".yaml");
+// A scenario with common saturation and the guard runs in every process (Connectivity(k)
+// carries the step factor): past the scenario, the program runs until it is stopped, and a
+// SIGTERM ends it with 0 (a refused scenario would have ended it with 2 first).
+TEST_P(RuntimeProgram, CommonSaturationAndGuardAreAccepted) {
+  const auto dir = testing::TestDir("programs_test_step_" + GetParam().name.substr(6));
+  const auto file = dir / "crossing.yaml";
   {
     std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/scenarios/crossing.yaml");
     std::ofstream out(file);
-    out << in.rdbuf() << "guard: {}\n";
+    out << in.rdbuf() << "guard: {margin: 0.01}\n";
   }
-  const auto r = RunCommand(Program(GetParam().name) + " " + GetParam().required_args +
-                            " --domain 230 --scenario " + file.string());
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("swarm sim"), std::string::npos) << r.output;
-  std::filesystem::remove(file);
+  std::string text = testing::ReadText(file);
+  const std::string limits = "limits: {v_max: 0.5}";
+  ASSERT_NE(text.find(limits), std::string::npos);
+  text.replace(text.find(limits), limits.size(), "limits: {v_max: 0.5, saturation: common}");
+  std::ofstream(file) << text;
+
+  std::vector<std::string> argv{Program(GetParam().name), "--domain", "230", "--scenario",
+                                file.string()};
+  std::istringstream extra(GetParam().required_args);
+  for (std::string word; extra >> word;) argv.push_back(word);
+  const auto log = dir / "program.log";
+  testing::Child child(GetParam().name, argv, log);
+  ASSERT_TRUE(testing::WaitForText(log, "scenario 'crossing': ", 10s)) << testing::ReadText(log);
+  child.Signal(SIGTERM);
+  EXPECT_EQ(testing::WaitExit(child, 10s), std::optional<int>(0)) << testing::ReadText(log);
+  std::filesystem::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(

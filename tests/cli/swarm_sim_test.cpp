@@ -53,9 +53,9 @@ TEST(SwarmSim, WritesLogAndSummaryAndPrintsSummary) {
   fs::remove_all(out);
 }
 
-// limits.saturation and guard: `swarm sim` runs them and says so in the summary; `swarm run`
-// refuses them (exit 2, naming the file) until the distributed processes apply the factor.
-TEST(SwarmSim, CommonSaturationAndGuardRunInSimOnly) {
+// limits.saturation and guard: `swarm sim` runs them and says so in the summary, and so does a
+// lockstep `swarm run` (tests/integration/lockstep_step_test.cpp compares the whole runs).
+TEST(SwarmSim, CommonSaturationAndGuardRunInSimAndInRun) {
   std::string text = ReadText(kExperiment2);
   const std::string limits = "limits: {v_max: 0.5, omega_max: 3.9}";
   const auto at = text.find(limits);
@@ -79,9 +79,12 @@ TEST(SwarmSim, CommonSaturationAndGuardRunInSimOnly) {
 
   const auto run = RunCommand(Program("swarm") + " run " + file.string() + " --out " +
                               (dir / "run").string() + " --lockstep --domain 231");
-  EXPECT_EQ(run.exit_code, 2) << run.output;
-  EXPECT_NE(run.output.find(file.string()), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("swarm sim"), std::string::npos) << run.output;
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto run_summary = nlohmann::json::parse(ReadText(dir / "run" / "summary.json"));
+  for (const char* key : {"saturation", "guard", "saturated_ticks", "guard_shortenings",
+                          "min_step_factor", "chatter", "settled"}) {
+    EXPECT_EQ(run_summary[key], summary[key]) << key;
+  }
   fs::remove_all(dir);
 }
 
@@ -128,8 +131,8 @@ TEST_P(BadScenarioFile, ExitsTwoNamingFileFieldAndValue) {
   const fs::path file = dir / (c.name + ".yaml");
   std::ofstream(file) << text;
 
-  const auto r = RunCommand(Program("swarm") + " sim " + file.string() + " --out " +
-                            (dir / "out").string());
+  const auto r =
+      RunCommand(Program("swarm") + " sim " + file.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(c.field), std::string::npos) << r.output;
@@ -140,20 +143,20 @@ TEST_P(BadScenarioFile, ExitsTwoNamingFileFieldAndValue) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, BadScenarioFile,
-    ::testing::Values(
-        BadCase{"unknown_field", "kc: 1.0", "kcc: 1.0", "kcc", ""},
-        BadCase{"missing_field", "duration: 40\n", "", "duration", ""},
-        BadCase{"wrong_type", "rate: 100", "rate: fast", "rate", "fast"},
-        BadCase{"rho1_not_below_rho2", "rho1: 0.7", "rho1: 2.5", "rho1", "2.5"},
-        BadCase{"alpha_not_below_alpha_bar", "alpha: 0.0", "alpha: 1.5", "alpha", "1.5"},
-        BadCase{"r_not_below_R", "r: 0.45", "r: 1.5", "r", "1.5"},
-        BadCase{"duplicate_ids", "id: 2,", "id: 1,", "id", "1"},
-        BadCase{"nan", "kf: 1.0", "kf: .nan", "kf", ".nan"},
-        BadCase{"inf", "v_max: 0.5", "v_max: .inf", "v_max", ".inf"},
-        BadCase{"disconnected_start", "start: [-1.0, -0.8, 0.6]", "start: [-20.0, -20.0, 0.6]",
-                "start", "D = 0"},
-        BadCase{"robots_within_r", "start: [0.9, -0.95, 2.4]", "start: [-0.9, -0.8, 2.4]",
-                "start", ""}),
+    ::testing::Values(BadCase{"unknown_field", "kc: 1.0", "kcc: 1.0", "kcc", ""},
+                      BadCase{"missing_field", "duration: 40\n", "", "duration", ""},
+                      BadCase{"wrong_type", "rate: 100", "rate: fast", "rate", "fast"},
+                      BadCase{"rho1_not_below_rho2", "rho1: 0.7", "rho1: 2.5", "rho1", "2.5"},
+                      BadCase{"alpha_not_below_alpha_bar", "alpha: 0.0", "alpha: 1.5", "alpha",
+                              "1.5"},
+                      BadCase{"r_not_below_R", "r: 0.45", "r: 1.5", "r", "1.5"},
+                      BadCase{"duplicate_ids", "id: 2,", "id: 1,", "id", "1"},
+                      BadCase{"nan", "kf: 1.0", "kf: .nan", "kf", ".nan"},
+                      BadCase{"inf", "v_max: 0.5", "v_max: .inf", "v_max", ".inf"},
+                      BadCase{"disconnected_start", "start: [-1.0, -0.8, 0.6]",
+                              "start: [-20.0, -20.0, 0.6]", "start", "D = 0"},
+                      BadCase{"robots_within_r", "start: [0.9, -0.95, 2.4]",
+                              "start: [-0.9, -0.8, 2.4]", "start", ""}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

@@ -43,9 +43,8 @@ using ProcessBody = std::function<int(ProcessContext& context)>;
 /// Parses `app` (bad flags: exit 2; --help: exit 0), blocks the stop signals, sets up logging,
 /// loads a given scenario file (a bad file: exit 2 with the loader's message), runs
 /// spec.prepare, joins the domain with the process's identity and a PeerWatch, otherwise waits for
-/// the scenario on the topic (none in time: exit 1), refuses an UnsupportedScenario (exit 2),
-/// then runs `body`. Bad input anywhere (config::ConfigError) gives exit 2; any other exception
-/// is logged and gives exit 1.
+/// the scenario on the topic (none in time: exit 1), then runs `body`. Bad input anywhere
+/// (config::ConfigError) gives exit 2; any other exception is logged and gives exit 1.
 int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
                 const CommonOptions& common, const ProcessBody& body);
 

@@ -25,11 +25,6 @@ LoadedScenario LoadScenarioDoc(const std::string& path);
 /// stop or a timeout (logged, naming the domain); throws ScenarioError on a bad document.
 std::optional<LoadedScenario> ReceiveScenario(Bus& bus, double wait_s, const StopSignals& stop);
 
-/// Why the runtime's processes cannot run this scenario yet, or nullopt: common saturation and
-/// the guard need the step factor in Connectivity(k), which the processes do not carry yet
-/// (docs/controllers.md, "Saturation and the guard"). Such a scenario is bad input (exit 2).
-std::optional<std::string> UnsupportedScenario(const Scenario& scenario);
-
 /// The scenario index of robot `id`, for a process that controls that robot (an agent, a
 /// driver), or why it cannot: `id` is not a robot of the scenario, or the robot is scripted
 /// (`scripted_reason` completes that message). Either is bad input (kExitBadInput).
