@@ -2,7 +2,7 @@
 # published by the test. DDS domains 130-139.
 swarm_add_gtest(coordinator_test
   SOURCES coordinator_test.cpp
-  LIBS swarm::coordinator_loop swarm::runtime swarm::scenario swarm::core swarm::launch
+  LIBS swarm::coordinator_loop swarm::runtime swarm::scenario swarm::core swarm::launch swarm::sim
   LABELS quick
   TIMEOUT 90)
 add_dependencies(coordinator_test swarm-coordinator)

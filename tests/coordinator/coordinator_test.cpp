@@ -13,6 +13,7 @@
 #include "support/bus_peer.hpp"
 #include "support/child.hpp"
 #include "support/process.hpp"
+#include "support/scenario_runs.hpp"
 #include "swarm/dds/dds.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
@@ -349,6 +350,114 @@ TEST(CoordinatorTest, InProcessCoordinatorAnswersFramesAndEndsWithTheRun) {
   run.join();
   EXPECT_EQ(rc, 0);
   EXPECT_GE(c.stats().published.load(), 1u);
+}
+
+// The reference run of `s` (swarm sim) replayed to an in-process Coordinator of `s`: the ticks
+// `picked` are published as frames 0, 1, ... and each Connectivity sample must carry the step
+// factor the runner used at that tick, bit for bit; the coordinator's counters agree with the
+// samples. Returns the steps received, in order.
+std::vector<swarm_msg_StepScale> ReplayedSteps(runtime::Bus& bus, Peer& peer, const Scenario& s,
+                                               const std::vector<sim::TickRecord>& picked) {
+  runtime::Bus own(bus.participant().domain());
+  coordinator::Coordinator c(own, s, coordinator::CoordinatorOptions{});
+  int rc = -1;
+  std::thread run([&] { rc = c.Run(); });
+  std::vector<swarm_msg_StepScale> steps;
+  std::vector<Received> all;
+  const auto end = [&] {
+    dds::Writer<swarm_msg_RunControl> rc_writer(bus.run_control(), t::LatchedQos());
+    rc_writer.write(swarm_msg_RunControl{0, static_cast<int32_t>(runtime::RunState::kFinished)});
+    run.join();
+  };
+  if (!peer.poses.wait_for_subscriptions(1, 10s) ||
+      !peer.connectivity.wait_for_publications(1, 10s)) {
+    end();
+    ADD_FAILURE() << "the coordinator did not match";
+    return steps;
+  }
+  for (std::size_t k = 0; k < picked.size(); ++k) {
+    std::optional<Received> got;
+    // The first frame may be lost at a reader that is still matching: repeat it.
+    for (int attempt = 0; attempt < (k == 0 ? 50 : 1) && !got; ++attempt) {
+      peer.Publish(s, k, picked[k].poses);
+      got = peer.WaitFor(k, all, k == 0 ? dds::Duration(200ms) : dds::Duration(3s));
+    }
+    if (!got) break;
+    all.push_back(*got);
+    const swarm_msg_StepScale& step = got->sample.step;
+    const StepScale& want = picked[k].step;
+    const std::string at = "reference tick " + std::to_string(picked[k].tick);
+    EXPECT_EQ(step.saturation, want.saturation) << at;
+    EXPECT_EQ(step.guard, want.guard) << at;
+    EXPECT_EQ(step.shortenings, want.shortenings) << at;
+    EXPECT_EQ(step.connectivity_shortenings, want.connectivity_shortenings) << at;
+    EXPECT_EQ(step.feasible, want.feasible) << at;
+    steps.push_back(step);
+  }
+  end();
+  EXPECT_EQ(rc, 0);
+  EXPECT_EQ(steps.size(), picked.size()) << "a frame got no sample";
+  // Every sample it published has arrived (the last answer came after the others).
+  std::uint64_t saturated = 0, shortened = 0, shortenings = 0;
+  for (const Received& r : all) {
+    saturated += r.sample.step.saturation < 1.0 ? 1 : 0;
+    shortened += r.sample.step.shortenings > 0 ? 1 : 0;
+    shortenings += static_cast<std::uint64_t>(r.sample.step.shortenings);
+  }
+  EXPECT_EQ(c.stats().published.load(), all.size());
+  EXPECT_EQ(c.stats().saturated.load(), saturated);
+  EXPECT_EQ(c.stats().shortened.load(), shortened);
+  EXPECT_EQ(c.stats().shortenings.load(), shortenings);
+  return steps;
+}
+
+// Common saturation binds from the start of remark2_offset (goals 10 m away, raw speeds of
+// metres a second against v_max = 0.5 m/s): the coordinator publishes s < 1.
+TEST(CoordinatorTest, PublishesCommonSaturationBelowOneWhereItBinds) {
+  swarm::testing::BusPeer<Peer> rig("coordinator_saturation", "remark2_offset", 0.5, 135);
+  auto& [dir, file, base, bus, peer] = rig;
+  Scenario s = base;
+  s.saturation = SaturationMode::kCommon;
+  const sim::testing::Run reference = sim::testing::RunAll(s);
+  const auto steps = ReplayedSteps(bus, peer, s, reference.records);
+  ASSERT_EQ(steps.size(), reference.records.size());
+  for (const swarm_msg_StepScale& step : steps) {
+    EXPECT_GT(step.saturation, 0.0);
+    EXPECT_LT(step.saturation, 1.0);
+    EXPECT_EQ(step.guard, 1.0);
+  }
+}
+
+// Without limits the guard shortens disconnected_goals' steps where a predicted D would reach the
+// barrier: the coordinator publishes the runner's shortened factors, and s = 1 elsewhere.
+TEST(CoordinatorTest, PublishesTheGuardsShortenedSteps) {
+  swarm::testing::BusPeer<Peer> rig("coordinator_guard", "disconnected_goals", 30, 139);
+  auto& [dir, file, base, bus, peer] = rig;
+  Scenario s = base;
+  s.limits = ActuatorLimits{};
+  s.guard.enabled = true;
+  const sim::testing::Run reference = sim::testing::RunAll(s);
+  // The first ticks, and the first shortened ticks with the tick before each.
+  std::vector<sim::TickRecord> picked(reference.records.begin(), reference.records.begin() + 3);
+  for (std::size_t k = 1; k < reference.records.size() && picked.size() < 40; ++k) {
+    if (reference.records[k].step.shortenings == 0) continue;
+    picked.push_back(reference.records[k - 1]);
+    picked.push_back(reference.records[k]);
+  }
+  const auto steps = ReplayedSteps(bus, peer, s, picked);
+  ASSERT_EQ(steps.size(), picked.size());
+  int shortened = 0;
+  for (const swarm_msg_StepScale& step : steps) {
+    EXPECT_EQ(step.saturation, 1.0);
+    if (step.shortenings > 0) {
+      ++shortened;
+      EXPECT_LT(step.guard, 1.0);
+      EXPECT_GT(step.connectivity_shortenings, 0);
+    } else {
+      EXPECT_EQ(step.guard, 1.0);
+    }
+  }
+  EXPECT_GT(shortened, 0);
 }
 
 }  // namespace

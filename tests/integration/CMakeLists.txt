@@ -6,10 +6,19 @@ swarm_add_gtest(integration_lockstep_test
   TIMEOUT 300)
 add_dependencies(integration_lockstep_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
 
+# Common saturation and the guard (the saturation study's modes) in lockstep processes: log.csv
+# byte for byte and summary.json's measures as `swarm sim`'s. DDS domains 168, 169, 174, 175.
+find_package(nlohmann_json 3 REQUIRED)
+swarm_add_gtest(integration_lockstep_step_test
+  SOURCES lockstep_step_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(integration_lockstep_step_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
+
 # Faults injected into real-time `swarm run`s (a killed agent, SIGINT to the launcher, SIGTERM to
 # the coordinator): short runs, DDS domains 171-173. The test joins the run's domain (loopback)
 # to inject each fault at a known tick.
-find_package(nlohmann_json 3 REQUIRED)
 swarm_add_gtest(integration_faults_test
   SOURCES faults_test.cpp
   LIBS swarm::sim swarm::scenario swarm::runtime swarm::launch nlohmann_json::nlohmann_json

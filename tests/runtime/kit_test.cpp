@@ -99,6 +99,64 @@ TEST(Wire, PosesOutsideTheArenaAreDroppedLikeNonFiniteOnes) {
   EXPECT_TRUE(ReadPoseFrame(s, IdIndex(s), f).present[1]);
 }
 
+/// Two robots 1 m apart: connected, one edge.
+Scenario TwoRobots() {
+  Scenario s;
+  s.robots.push_back(RobotSpec{1, {0.0, 0.0, 0.0}, {}, {}});
+  s.robots.push_back(RobotSpec{2, {1.0, 0.0, 0.0}, {}, {}});
+  return s;
+}
+
+TEST(Wire, ConnectivityCarriesTheStepFactorBitForBit) {
+  const Scenario s = TwoRobots();
+  const ConnectivityTerms terms =
+      ComputeConnectivityTerms(PositionsOf({s.robots[0].start, s.robots[1].start}), s.controller);
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> count(0, 60);
+  std::vector<StepScale> steps{{}, {0.0, 1.0, 0, 0, true}, {1.0, 0.0, 41, 41, false}};
+  for (int trial = 0; trial < 200; ++trial) {
+    const int shortenings = count(rng);
+    steps.push_back({unit(rng), std::ldexp(1.0, -shortenings), shortenings,
+                     std::uniform_int_distribution<int>(0, shortenings)(rng), true});
+  }
+  for (const StepScale& step : steps) {
+    const auto r = ReadConnectivity(IdIndex(s), MakeConnectivity(s, 5, 0, terms, 0.5, step));
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->step.saturation, step.saturation);
+    EXPECT_EQ(r->step.guard, step.guard);
+    EXPECT_EQ(r->step.shortenings, step.shortenings);
+    EXPECT_EQ(r->step.connectivity_shortenings, step.connectivity_shortenings);
+    EXPECT_EQ(r->step.feasible, step.feasible);
+    EXPECT_EQ(r->step.Factor(), step.Factor());
+    EXPECT_EQ(r->terms.edges.size(), terms.edges.size());
+  }
+  // A sample that says nothing about the step (a default one) scales nothing.
+  msg::Connectivity plain;
+  EXPECT_EQ(ReadConnectivity(IdIndex(s), plain)->step.Factor(), 1.0);
+}
+
+TEST(Wire, ConnectivityWithAStepOutOfRangeIsDropped) {
+  const Scenario s = TwoRobots();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto read = [&](const swarm_msg_StepScale& step) {
+    msg::Connectivity c;
+    c.step = step;
+    return ReadConnectivity(IdIndex(s), c).has_value();
+  };
+  for (double bad : {-1e-300, -1.0, std::nextafter(1.0, 2.0), 2.0, inf, -inf, nan}) {
+    EXPECT_FALSE(read({bad, 1.0, 0, 0, true})) << "saturation " << bad;
+    EXPECT_FALSE(read({1.0, bad, 0, 0, true})) << "guard " << bad;
+  }
+  EXPECT_FALSE(read({1.0, 1.0, -1, 0, true})) << "negative shortenings";
+  EXPECT_FALSE(read({1.0, 1.0, 0, -1, true})) << "negative connectivity shortenings";
+  EXPECT_FALSE(read({1.0, 0.5, 1, 2, true})) << "more connectivity shortenings than shortenings";
+  // The ends of the ranges are factors the coordinator does publish.
+  EXPECT_TRUE(read({0.0, 0.0, 3, 3, false}));
+  EXPECT_TRUE(read({1.0, 1.0, 0, 0, true}));
+}
+
 /// Polls `done` every millisecond up to `timeout`.
 template <class F>
 bool Eventually(F&& done, std::chrono::milliseconds timeout = 10s) {
