@@ -77,6 +77,48 @@ TEST(SwarmAgent, AnswersEachTickWithTheCoreCommand) {
   EXPECT_NE(ReadText(log).find("pose publications matched: 1"), std::string::npos);
 }
 
+// (a') The agent sends its own command scaled by the factor Connectivity(k) carries (whatever
+// the scenario says: the coordinator decides), bit for bit as ScaleCommand; a sample whose step
+// is out of range is dropped and counted, and the tick is answered from the next valid one.
+TEST(SwarmAgent, ScalesItsCommandByTheSamplesStepFactor) {
+  TestWorld world(146, kExp2);
+  const auto dir = TestDir("agent_step");
+  const auto log = dir / "agent.log";
+  Child agent("agent", AgentArgs(146, 2, {"--stale-after", "5"}), log);
+  ASSERT_TRUE(world.WaitForAgent(log)) << ReadText(log);
+  const int index = *world.scenario.IndexOf(2);
+  const std::vector<StepScale> steps{
+      {}, {0.5, 1.0, 0, 0, true}, {0.8, 0.25, 2, 1, true}, {0.3, 0.0, 5, 5, false}, {}};
+  const auto ticks = ReferencePoses(world.scenario, static_cast<int>(steps.size()));
+  for (std::uint64_t k = 0; k < steps.size(); ++k) {
+    const Command raw =
+        RobotCommand(world.scenario, index, ticks[k], PositionsOf(ticks[k]), world.Terms(ticks[k]));
+    ASSERT_FALSE(IsZero(raw)) << "tick " << k;
+    world.PublishFrame(k, ticks[k]);
+    if (k == 2) {
+      // The agent reads with depth 1: let it take the bad sample before the good one.
+      world.PublishConnectivity(k, ticks[k], {1.0, std::nan(""), 0, 0, true});
+      ASSERT_TRUE(WaitForText(log, "dropped 1 connectivity sample(s) that fail validation (tick 2)",
+                              3000ms))
+          << ReadText(log);
+    }
+    world.PublishConnectivity(k, ticks[k], steps[k]);
+    const auto got = world.WaitCommandFor(2, k);
+    ASSERT_TRUE(got) << "no command for tick " << k << "\n" << ReadText(log);
+    const Command want = ScaleCommand(world.scenario, index, raw, steps[k].Factor());
+    EXPECT_EQ(got->vx_mps, want.vx_mps) << "tick " << k;
+    EXPECT_EQ(got->vy_mps, want.vy_mps) << "tick " << k;
+    EXPECT_EQ(got->v_mps, want.v_mps) << "tick " << k;
+    EXPECT_EQ(got->omega_radps, want.omega_radps) << "tick " << k;
+    if (steps[k].Factor() == 0.0) {
+      EXPECT_TRUE(IsZero(*got)) << "tick " << k;
+    }
+  }
+  EXPECT_EQ(world.received.size(), steps.size()) << "one answer per tick";
+  world.PublishRunControl(steps.size() - 1, runtime::RunState::kFinished);
+  EXPECT_EQ(WaitExit(agent, 3000ms), std::optional<int>(0)) << ReadText(log);
+}
+
 // (b) No fresh data -> zero command within ~100 ms, logged; resumes when data returns.
 TEST(SwarmAgent, StaleDataCommandsZeroAndResumes) {
   TestWorld world(142, kExp2);
