@@ -335,8 +335,8 @@ std::vector<std::string> RunnerArgv(const ReportOptions& o, const Job& j, int do
   if (o.runner == "sim" || j.group == "study") {
     return {exe, "sim", j.scenario.string(), "--out", j.out.string(), "--quiet"};
   }
-  return {exe, "run", j.scenario.string(), "--out", j.out.string(), "--lockstep", "--domain",
-          std::to_string(domain)};
+  return {exe,          "run",      j.scenario.string(),   "--out", j.out.string(),
+          "--lockstep", "--domain", std::to_string(domain)};
 }
 
 // Runs every job, at most o.jobs at a time; false when interrupted.
