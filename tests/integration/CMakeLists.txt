@@ -6,8 +6,8 @@ swarm_add_gtest(integration_lockstep_test
   TIMEOUT 300)
 add_dependencies(integration_lockstep_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
 
-# Faults injected into real-time `swarm run`s (a killed agent, SIGINT to the launcher, SIGTERM to
-# the coordinator): short runs, DDS domains 171-173. The test joins the run's domain (loopback)
+# Faults injected into `swarm run`s (real time: a killed agent, SIGINT to the launcher, SIGTERM
+# to the coordinator; lockstep: the recorder paused): short runs, DDS domains 171-174. The test joins the run's domain (loopback)
 # to inject each fault at a known tick.
 find_package(nlohmann_json 3 REQUIRED)
 swarm_add_gtest(integration_faults_test

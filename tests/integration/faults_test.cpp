@@ -1,7 +1,8 @@
-// Faults injected into a real-time `swarm run` (every process separate, over DDS on loopback):
-// an agent killed, the launcher interrupted, the coordinator terminated. Each run is a short
-// copy of experiment 2; faults are injected at a known tick (the test reads swarm/pose).
-// DDS domains 171-173, one per test.
+// Faults injected into a `swarm run` (every process separate, over DDS on loopback): in real
+// time an agent killed, the launcher interrupted, the coordinator terminated; in lockstep the
+// recorder paused. Each run is a short copy of experiment 2; faults are injected at a known
+// tick (the test reads swarm/pose).
+// DDS domains 171-174, one per test.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -184,6 +185,39 @@ TEST(SwarmRunFaults, TerminatedCoordinatorExitsZeroAndAgentsGoStale) {
         << "robot " << id << " still moves after tick " << still_tick << " (SIGTERM at tick "
         << term_tick << ")";
   }
+}
+
+// (e) The recorder paused (SIGSTOP) for 1 s mid-run in lockstep: the world holds its ticks for
+// the recorder (back-pressure: it publishes k+1 only once the recorder has recorded k + 1 - 8),
+// so after SIGCONT the run completes with every row and no gap.
+TEST(SwarmRunFaults, PausedRecorderInLockstepLosesNoRow) {
+  const fs::path dir = TestDir("faults_recorder_pause");
+  const double duration_s = 40;
+  const fs::path scenario = ShortScenario(dir, "experiment2", duration_s);
+  TickWatcher ticks(174);
+  SwarmRun run(dir, scenario, 174, {"--lockstep"});
+  const auto recorder = run.WaitForPid("recorder", 20s);
+  ASSERT_TRUE(recorder) << run.Output();
+  ASSERT_TRUE(ticks.WaitForTick(100, 30s)) << run.Output();
+  ASSERT_EQ(::kill(*recorder, SIGSTOP), 0);
+  const std::uint64_t stop_tick = *ticks.Latest();
+  std::this_thread::sleep_for(1s);
+  const std::uint64_t held_tick = *ticks.Latest();
+  ASSERT_EQ(::kill(*recorder, SIGCONT), 0);
+  // The recorder had recorded at most stop_tick, so the world can publish at most 8 ticks past
+  // it, plus the frames the recorder had received but not yet written (the same window again).
+  EXPECT_LE(held_tick, stop_tick + 16) << "the world did not wait for the paused recorder";
+
+  const auto rc = WaitExit(run.child, 60s);
+  ASSERT_TRUE(rc) << "swarm run still running\n" << run.Output();
+  EXPECT_EQ(*rc, 0) << run.Output();
+  const std::string world = ReadText(run.ProcessLog("simworld"));
+  EXPECT_NE(world.find("held for the recorder"), std::string::npos) << world;
+  const auto summary = nlohmann::json::parse(ReadText(run.out / "summary.json"));
+  EXPECT_EQ(summary.at("missing_ticks"), 0) << summary.dump(2);
+  EXPECT_EQ(summary.at("incomplete_rows"), 0) << summary.dump(2);
+  const CsvLog log = ReadCsvLog((run.out / "log.csv").string());
+  EXPECT_EQ(log.rows.size(), Ticks(duration_s) + 1);
 }
 
 }  // namespace
