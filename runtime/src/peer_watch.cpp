@@ -85,13 +85,13 @@ void PeerWatch::Drain(dds_entity_t reader) {
         std::string who = UserData(p->qos);
         if (who.empty()) who = "participant " + key;
         if (present_.emplace(key, who).second) {
-          events_.push_back({now, true, who});
+          Record(now, true, who);
           spdlog::info("peer joined: {}", who);
         }
       } else if (!alive) {
         const auto it = present_.find(key);
         if (it == present_.end()) continue;
-        events_.push_back({now, false, it->second});
+        Record(now, false, it->second);
         spdlog::warn(
             "peer {}: {}",
             infos[i].instance_state == DDS_IST_NOT_ALIVE_DISPOSED ? "left or lost" : "lost",
@@ -103,9 +103,20 @@ void PeerWatch::Drain(dds_entity_t reader) {
   }
 }
 
+void PeerWatch::Record(std::int64_t now, bool joined, const std::string& who) {
+  events_.push_back({now, joined, who});
+  if (events_.size() > kKeptEvents) events_.pop_front();
+  ++total_events_;
+}
+
 std::vector<PeerWatch::Event> PeerWatch::events() const {
   std::lock_guard lock(mutex_);
-  return events_;
+  return {events_.begin(), events_.end()};
+}
+
+std::uint64_t PeerWatch::total_events() const {
+  std::lock_guard lock(mutex_);
+  return total_events_;
 }
 
 std::size_t PeerWatch::present() const {

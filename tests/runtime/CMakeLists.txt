@@ -1,4 +1,4 @@
-# swarm::runtime pieces that need no process of their own. DDS domains 84-89 (loopback).
+# swarm::runtime pieces that need no process of their own. DDS domains 83-89 (loopback).
 swarm_add_gtest(runtime_test
   SOURCES peer_watch_test.cpp kit_test.cpp
   LIBS swarm::runtime swarm::launch

@@ -1,10 +1,12 @@
 // PeerWatch: peers announce who they are in USER_DATA; a peer that leaves is seen at once, and a
-// killed one when its participant lease expires. Domains 84-85, loopback.
+// killed one when its participant lease expires; the record of events is bounded. Domains 83-85,
+// loopback.
 #include "swarm/runtime/peer_watch.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -26,6 +28,22 @@ bool WaitFor(const PeerWatch& watch, std::size_t events, std::chrono::millisecon
     std::this_thread::sleep_for(1ms);
   }
   return true;
+}
+
+/// Waits until the newest events hold one of `identity` joining (or leaving).
+bool WaitForEvent(const PeerWatch& watch, const std::string& identity, bool joined,
+                  std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const std::vector<PeerWatch::Event> events = watch.events();
+    if (std::any_of(events.begin(), events.end(), [&](const PeerWatch::Event& e) {
+          return e.identity == identity && e.joined == joined;
+        })) {
+      return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(1ms);
+  }
 }
 
 TEST(PeerIdentity, NamesProcessArgumentsAndHost) {
@@ -51,6 +69,39 @@ TEST(PeerWatch, SeesAPeerJoinAndLeaveWithItsIdentity) {
   EXPECT_FALSE(watch.events()[1].joined);
   EXPECT_EQ(watch.events()[1].identity, "other peer");
   EXPECT_EQ(watch.present(), 0u);
+}
+
+// Peers that come and go for ever (restarts, a flapping link) leave a bounded record: the
+// newest kKeptEvents events, while every one is counted.
+TEST(PeerWatch, KeepsTheNewestEventsAndCountsEveryOne) {
+  Bus bus(83);
+  const PeerWatch watch(bus.participant());
+  const std::size_t peers = PeerWatch::kKeptEvents / 2 + 10;
+  for (std::size_t i = 0; i < peers; ++i) {
+    const std::string name = "peer " + std::to_string(i);
+    {
+      dds::Participant other(bus.participant().domain(), dds::Qos().userdata(name));
+      ASSERT_TRUE(WaitForEvent(watch, name, true, 10s)) << name << " never seen";
+    }
+    ASSERT_TRUE(WaitForEvent(watch, name, false, 10s)) << name << " never seen leaving";
+  }
+  const std::vector<PeerWatch::Event> kept = watch.events();
+  // At least every join and leave; a deleted participant's last announcement, still on its way
+  // through loopback, can make it reappear (and be lost after its lease) as a remote peer.
+  EXPECT_GE(watch.total_events(), 2 * peers);
+  ASSERT_EQ(kept.size(), PeerWatch::kKeptEvents);
+  for (std::size_t i = 1; i < kept.size(); ++i) {
+    EXPECT_LE(kept[i - 1].mono_ns, kept[i].mono_ns) << "event " << i << " out of order";
+  }
+  // The newest are the ones kept: the last peer's join, then its leave.
+  const std::string last = "peer " + std::to_string(peers - 1);
+  const auto join = std::find_if(kept.begin(), kept.end(), [&](const PeerWatch::Event& e) {
+    return e.identity == last && e.joined;
+  });
+  ASSERT_NE(join, kept.end());
+  EXPECT_TRUE(std::any_of(join, kept.end(), [&](const PeerWatch::Event& e) {
+    return e.identity == last && !e.joined;
+  }));
 }
 
 TEST(PeerWatch, AKilledPeerIsLostWhenItsLeaseExpires) {

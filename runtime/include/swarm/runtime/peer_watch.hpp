@@ -5,6 +5,7 @@
 /// deployment's 1 s lease (deploy/) a lost robot computer is noticed within a second.
 
 #include <cstdint>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <string>
@@ -33,8 +34,12 @@ class PeerWatch {
   PeerWatch(const PeerWatch&) = delete;
   PeerWatch& operator=(const PeerWatch&) = delete;
 
-  /// Every event so far, oldest first.
+  /// The newest events (at most kKeptEvents), oldest first. Bounded so that a process whose
+  /// peers come and go for days (a robot's Wi-Fi flapping, restarts) does not grow.
   std::vector<Event> events() const;
+  /// Every event so far, including those no longer kept.
+  std::uint64_t total_events() const;
+  static constexpr std::size_t kKeptEvents = 256;
   /// Peers currently present (excluding this participant).
   std::size_t present() const;
   /// The identity of the present participant with this GUID ("" when unknown).
@@ -43,11 +48,13 @@ class PeerWatch {
  private:
   static void OnData(dds_entity_t reader, void* self);
   void Drain(dds_entity_t reader);
+  void Record(std::int64_t now, bool joined, const std::string& who);  // mutex_ held
 
   dds_guid_t self_{};
   mutable std::mutex mutex_;
   std::map<std::string, std::string> present_;  // GUID hex -> identity
-  std::vector<Event> events_;
+  std::deque<Event> events_;                    // the newest kKeptEvents
+  std::uint64_t total_events_ = 0;
   dds::Entity reader_;
 };
 
