@@ -20,6 +20,11 @@ int main(int argc, char** argv) {
                  "time) gets zero velocity")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--command-max-age", world.command_max_age_s,
+                 "Real time: a robot whose latest command answers a frame older than this (s, "
+                 "in ticks behind the world's newest frame) gets zero velocity")
+      ->check(CLI::Range(0.01, 10.0))
+      ->capture_default_str();
   app.add_option("--wait-peers", world.wait_peers_s,
                  "Seconds to wait before frame 0 for the coordinator, every agent and the "
                  "recorder to be ready (lockstep aborts without them; real time starts anyway)")

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -98,9 +99,12 @@ void LockstepStepper::Finish(std::int64_t last_tick) {
 }
 
 // ---------------------------------------------------------------------------------------------
-RealTimeStepper::RealTimeStepper(const StepContext& context, double command_timeout_s)
+RealTimeStepper::RealTimeStepper(const StepContext& context, double command_timeout_s,
+                                 double command_max_age_s)
     : c_(context),
       timeout_ns_(static_cast<std::int64_t>(command_timeout_s * 1e9)),
+      max_age_ticks_(static_cast<std::uint64_t>(
+          std::max(1.0, std::round(command_max_age_s * context.scenario.tick_rate_hz)))),
       fresh_(context.scenario.robots.size(), false) {}
 
 bool RealTimeStepper::Next(std::int64_t k, std::vector<Command>& commands) {
@@ -124,13 +128,25 @@ bool RealTimeStepper::Next(std::int64_t k, std::vector<Command>& commands) {
     const RobotSpec& robot = c_.scenario.robots[i];
     if (robot.script) continue;
     const CommandInbox::Latest& l = c_.inbox.latest(i);
-    const bool fresh = l.have && now - l.received_ns <= timeout_ns_;
+    const bool recent = l.have && now - l.received_ns <= timeout_ns_;
+    // A tick beyond k was never published: as stale as one far behind.
+    const auto tick = static_cast<std::uint64_t>(k);
+    const bool current = l.have && l.tick <= tick && tick - l.tick <= max_age_ticks_;
+    const bool fresh = recent && current;
+    if (recent && !current) ++c_.stats.old_commands;
     if (fresh && !fresh_[i]) {
       spdlog::info("robot {}: commands arriving", robot.id);
     } else if (!fresh && fresh_[i]) {
       ++c_.stats.timeouts;
-      spdlog::warn("robot {}: no command for {} s, stopping it", robot.id,
-                   static_cast<double>(timeout_ns_) / 1e9);
+      if (!recent) {
+        spdlog::warn("robot {}: no command for {} s, stopping it", robot.id,
+                     static_cast<double>(timeout_ns_) / 1e9);
+      } else {
+        spdlog::warn(
+            "robot {}: its newest command answers frame {}, more than {} tick(s) before frame "
+            "{}: stopping it",
+            robot.id, l.tick, max_age_ticks_, k);
+      }
     }
     fresh_[i] = fresh;
     commands[i] = fresh ? l.command : Command{};

@@ -6,8 +6,8 @@
 /// can never fall behind the writers' history (kTickWriterDepth) and lose samples. A robot or
 /// recorder that does not answer within the lockstep timeout aborts the run, naming it.
 /// Real time: step on the wall clock at the scenario's rate; each robot's newest command is
-/// applied unless it was received longer than the command timeout ago (then zero: the robot
-/// stops, and it is logged).
+/// applied unless it was received longer than the command timeout ago, or answers a frame more
+/// than the command max age behind the world (then zero: the robot stops, and it is logged).
 
 #include <cstdint>
 #include <functional>
@@ -72,13 +72,15 @@ class LockstepStepper : public Stepper {
 
 class RealTimeStepper : public Stepper {
  public:
-  RealTimeStepper(const StepContext& context, double command_timeout_s);
+  /// `command_max_age_s` is converted to ticks at the scenario's rate (at least one).
+  RealTimeStepper(const StepContext& context, double command_timeout_s, double command_max_age_s);
   bool Next(std::int64_t k, std::vector<Command>& commands) override;
   void Finish(std::int64_t) override {}
 
  private:
   StepContext c_;
   std::int64_t timeout_ns_;
+  std::uint64_t max_age_ticks_;
   std::int64_t next_ns_ = 0;  // monotonic deadline of the current step
   std::vector<bool> fresh_;   // robot currently has a fresh command
 };

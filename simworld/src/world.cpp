@@ -116,7 +116,8 @@ int World::Run() {
     stepper = std::make_unique<LockstepStepper>(context, link_.ready(), options_.expect_recorder,
                                                 options_.lockstep_timeout_s);
   } else {
-    stepper = std::make_unique<RealTimeStepper>(context, options_.command_timeout_s);
+    stepper = std::make_unique<RealTimeStepper>(context, options_.command_timeout_s,
+                                                options_.command_max_age_s);
   }
   std::vector<Command> commands(scenario_.robots.size());
   const ConnectivityTerms no_terms;  // scripts do not use them

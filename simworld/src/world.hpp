@@ -28,6 +28,11 @@ struct WorldOptions {
   bool lockstep = false;
   /// Real time: a command received longer ago than this is replaced by zero.
   double command_timeout_s = 0.5;
+  /// Real time: a command answering a frame older than this (in the scenario's ticks behind
+  /// the frame being stepped from) is replaced by zero. Agents judge freshness by reception
+  /// time, so one that was frozen answers the frames queued meanwhile as if fresh; the world
+  /// knows their age. The drivers' pose_timeout (0.1 s) plays the same part for real robots.
+  double command_max_age_s = 0.1;
   /// How long to wait for every expected process before frame 0 (lockstep aborts without
   /// them; real time starts anyway, with a warning).
   double wait_peers_s = 10.0;

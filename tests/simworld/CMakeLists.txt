@@ -1,4 +1,4 @@
-# swarm-simworld: the World class in-process and the real binary. DDS domains 120-129.
+# swarm-simworld: the World class in-process and the real binary. DDS domains 119-129.
 swarm_add_gtest(simworld_test
   SOURCES simworld_test.cpp
   LIBS swarm::simworld_world swarm::sim swarm::scenario swarm::runtime swarm::launch

@@ -1,6 +1,6 @@
 // swarm-simworld: the World class driven in-process (the test plays coordinator and agents on
 // the same Bus) and the real binary (signals, bad input, lockstep timeouts).
-// DDS domains: 120-129, one per test.
+// DDS domains: 119-129, one per test.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -310,6 +310,60 @@ TEST(SimworldTest, RealTimeCommandTimeoutStopsRobot) {
   const double stop_after_s = static_cast<double>(last_move_ns - last_cmd_ns) * 1e-9;
   EXPECT_GE(stop_after_s, o.command_timeout_s - 0.1);
   EXPECT_EQ(world.stats().timeouts.load(), 1u);
+}
+
+// A command that answers an old frame moves nothing, however recently it arrived: an agent
+// that was frozen (SIGSTOP) answers the frames queued meanwhile as if they were fresh.
+TEST(SimworldTest, RealTimeCommandForAnOldFrameIsNotApplied) {
+  Rig rig("simworld_rt_old", "experiment2", 2.0, 119);
+  auto& [dir, file, s, bus, peer] = rig;
+  simworld::WorldOptions o;
+  o.command_max_age_s = 0.1;  // 10 ticks at 100 Hz
+  o.linger_s = 0.1;
+  o.wait_peers_s = 0.2;
+  simworld::World world(bus, s, DocOf(file), o);
+  WorldThread run(world);
+
+  const int mover = s.robots[0].id;
+  const Command forward{0.0, 0.0, 0.3, 0.0};
+  std::vector<msg::PoseFrame> seen;
+  std::optional<std::uint64_t> first_current;  // tick of the first command for a new frame
+  std::optional<swarm_msg_RunControl> rc;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (!rc && std::chrono::steady_clock::now() < deadline) {
+    peer.waitset.wait(50ms);
+    peer.poses.take([&](const swarm_msg_PoseFrame& w, const dds_sample_info_t&) {
+      seen.push_back(msg::FromWire(w));
+    });
+    if (!seen.empty()) {
+      const std::uint64_t k = seen.back().tick;
+      // Ticks 40-99: every command answers the frame 30 ticks back. From 100: the newest.
+      if (k >= 40 && k < 100) {
+        peer.commands.write(runtime::MakeCommand(mover, k - 30, forward));
+      } else if (k >= 100 && k < 150) {
+        if (!first_current) first_current = k;
+        peer.commands.write(runtime::MakeCommand(mover, k, forward));
+      }
+    }
+    rc = TakeRunControl(peer);
+  }
+  EXPECT_EQ(run.JoinFinished(), 0);
+  ASSERT_TRUE(rc);
+  ASSERT_TRUE(first_current);
+  ASSERT_EQ(seen.size(), static_cast<std::size_t>(s.TickCount() + 1));
+  const std::size_t i = *s.IndexOf(mover);
+  const auto moved = [&](std::size_t k) {
+    return seen[k].poses[i].x_m != seen[k - 1].poses[i].x_m ||
+           seen[k].poses[i].y_m != seen[k - 1].poses[i].y_m;
+  };
+  for (std::size_t k = 1; k <= *first_current; ++k) {
+    EXPECT_FALSE(moved(k)) << "robot " << mover << " moved at tick " << k
+                           << " on a command for a frame 30 ticks old";
+  }
+  bool moved_later = false;
+  for (std::size_t k = *first_current + 1; k < seen.size(); ++k) moved_later |= moved(k);
+  EXPECT_TRUE(moved_later) << "commands for the newest frame did not move robot " << mover;
+  EXPECT_GT(world.stats().old_commands.load(), 0u);
 }
 
 // --- the binary ---------------------------------------------------------------------------
