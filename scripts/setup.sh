@@ -16,6 +16,7 @@ packages=(
   libwebsocketpp-dev libasio-dev        # swarm view's WebSocket and HTTP server
   chromium                              # the browser test of swarm view's page
   clang-14 libfuzzer-14-dev  # scripts/fuzz.sh (libFuzzer, ASan, UBSan), scripts/sanitize.sh
+  zstd                       # bench/chaos_check.py decompresses run.mcap's chunks
 )
 # Node.js and npm for tests/js: the machine's own if it has one (Node 20: playwright-core needs
 # it), else Debian's (Node 18: enough for the MCAP and WebSocket tests).
