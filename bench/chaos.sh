@@ -13,9 +13,8 @@
 # duration replaced), DOMAIN (default 72), SEED (default 1; $RANDOM is seeded with it, so a
 # run's fault schedule repeats), LOSS_PERMILLE (default 200), MAX_FAULT_S (default 1.5).
 # Faults stop FAULT_TAIL_S (default 5) before the end so the run finishes healed.
-# A killed coordinator comes back with a new, lower strength: the dead one's writer stays
-# listed until its participant lease (10 s) ends, and one of the same strength would refuse to
-# run (exit 2, coordinator/src/rivals.hpp). DDS stays on loopback (lo, own discovery tag).
+# A killed process comes back as it was (a coordinator with its strength). DDS stays on
+# loopback (lo, own discovery tag).
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -78,10 +77,9 @@ trap 'exit 130' INT TERM
 now_ns() { date +%s%N; }
 rand_s() { awk -v lo="$1" -v hi="$2" -v r="$RANDOM" 'BEGIN{printf "%.3f", lo + (hi - lo) * r / 32767}'; }
 
-NEXT_STRENGTH=90
-start coordinator "$BIN/swarm-coordinator" --strength 100
-start standby "$BIN/swarm-coordinator" --strength 50
 declare -A STRENGTH=([coordinator]=100 [standby]=50)
+start coordinator "$BIN/swarm-coordinator" --strength "${STRENGTH[coordinator]}"
+start standby "$BIN/swarm-coordinator" --strength "${STRENGTH[standby]}"
 for id in "${AGENT_IDS[@]}"; do start "agent-$id" "$BIN/swarm-agent" --id "$id"; done
 start recorder "$BIN/swarm-recorder" --out "$OUT/run"
 sleep 2
@@ -116,10 +114,8 @@ while (($(date +%s) < T_END)) && kill -0 "$WORLD" 2>/dev/null; do
       start "$victim" "$BIN/swarm-agent" --id "${victim#agent-}"
       detail="restarted after ${d}s"
     else
-      STRENGTH[$victim]=$NEXT_STRENGTH
-      start "$victim" "$BIN/swarm-coordinator" --strength "$NEXT_STRENGTH"
-      detail="restarted after ${d}s at strength $NEXT_STRENGTH"
-      NEXT_STRENGTH=$((NEXT_STRENGTH - 1))
+      start "$victim" "$BIN/swarm-coordinator" --strength "${STRENGTH[$victim]}"
+      detail="restarted after ${d}s"
     fi
     echo "$t0,$t1,$victim,kill,$detail" >>"$OUT/faults.csv"
   fi

@@ -143,9 +143,9 @@ bool RealTimeStepper::Next(std::int64_t k, std::vector<Command>& commands) {
                      static_cast<double>(timeout_ns_) / 1e9);
       } else {
         spdlog::warn(
-            "robot {}: its newest command answers frame {}, more than {} tick(s) before frame "
-            "{}: stopping it",
-            robot.id, l.tick, max_age_ticks_, k);
+            "robot {}: no command for the last {} s of frames (its newest answers frame {}, the "
+            "world is at frame {}), stopping it",
+            robot.id, static_cast<double>(max_age_ticks_) * c_.scenario.TickPeriod(), l.tick, k);
       }
     }
     fresh_[i] = fresh;

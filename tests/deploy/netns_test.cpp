@@ -270,7 +270,7 @@ TEST(MultiHost, RobotHostLinkDownIsNoticedWithinTheLeaseAndTheRobotRejoins) {
   }
   // The world stopped robot 2 when its commands stopped, and moved it again once they came back.
   const std::string world = ReadText(run.Log("base", "simworld"));
-  const auto stopped = LogTime(world, "robot 2: no command for 0.5 s, stopping it", down_at);
+  const auto stopped = LogTime(world, "robot 2: no command for ", down_at);
   ASSERT_TRUE(stopped) << world;
   EXPECT_LT(*stopped - down_at, 1.0);
   const auto resumed = LogTime(world, "robot 2: commands arriving", *stopped);
@@ -323,8 +323,10 @@ TEST(MultiHost, RateLimitedLossyLinksStillComplete) {
       latency["max"].get<double>() * 1e-6, latency["missed"].get<int>(),
       summary["late_commands"].get<int>());
   const std::string world = ReadText(run.Log("base", "simworld"));
-  std::printf("robots stopped by the world's 0.5 s command timeout: %zu time(s)\n",
-              LogTimes(world, "no command for 0.5 s, stopping it").size());
+  std::printf(
+      "robots stopped by the world (no command for 0.5 s, or none for a frame of the last "
+      "0.1 s): %zu time(s)\n",
+      LogTimes(world, ", stopping it").size());
   // The recorder's summary: commands' lag after their frame, on the base's clock.
   const auto& lag = summary["command_lag_ms"];
   std::printf(

@@ -78,9 +78,9 @@ TEST(SwarmRunFaults, KilledAgentStopsItsRobotAndTheRunCompletes) {
   const std::string out = run.Output();
   EXPECT_NE(out.find("swarm run: agent-2 ended with killed by signal 9"), std::string::npos) << out;
 
-  // simworld stopped robot 2 for the command timeout.
+  // simworld stopped robot 2: no command for a recent frame (0.1 s), or none received (0.5 s).
   const std::string world = ReadText(run.ProcessLog("simworld"));
-  EXPECT_NE(world.find("robot 2: no command for 0.5 s, stopping it"), std::string::npos) << world;
+  EXPECT_NE(world.find("robot 2: no command for "), std::string::npos) << world;
 
   const CsvLog log = ReadCsvLog((run.out / "log.csv").string());
   const std::uint64_t stopped_tick = kill_tick + Ticks(kCommandTimeoutS + kMarginS);

@@ -250,6 +250,7 @@ TEST(SimworldTest, RealTimeCommandTimeoutStopsRobot) {
   auto& [dir, file, s, bus, peer] = rig;
   simworld::WorldOptions o;
   o.command_timeout_s = 0.2;
+  o.command_max_age_s = 10.0;  // the reception timeout alone (the frame age: the next test)
   o.linger_s = 0.1;
   o.wait_peers_s = 0.2;  // only the test's reader will match; real time starts anyway
   simworld::World world(bus, s, DocOf(file), o);
