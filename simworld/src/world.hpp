@@ -31,8 +31,10 @@ struct WorldOptions {
   /// Real time: a command answering a frame older than this (in the scenario's ticks behind
   /// the frame being stepped from) is replaced by zero. Agents judge freshness by reception
   /// time, so one that was frozen answers the frames queued meanwhile as if fresh; the world
-  /// knows their age. The drivers' pose_timeout (0.1 s) plays the same part for real robots.
-  double command_max_age_s = 0.1;
+  /// knows their age. As long as the command timeout, so a robot never moves on data older
+  /// than either; 0.1 s (the drivers' pose_timeout) stopped robots ~2.6 times a second each
+  /// under 20 % packet loss, where repairs make commands 250 ms late at p90.
+  double command_max_age_s = 0.5;
   /// How long to wait for every expected process before frame 0 (lockstep aborts without
   /// them; real time starts anyway, with a warning).
   double wait_peers_s = 10.0;

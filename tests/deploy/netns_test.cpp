@@ -325,7 +325,7 @@ TEST(MultiHost, RateLimitedLossyLinksStillComplete) {
   const std::string world = ReadText(run.Log("base", "simworld"));
   std::printf(
       "robots stopped by the world (no command for 0.5 s, or none for a frame of the last "
-      "0.1 s): %zu time(s)\n",
+      "0.5 s): %zu time(s)\n",
       LogTimes(world, ", stopping it").size());
   // The recorder's summary: commands' lag after their frame, on the base's clock.
   const auto& lag = summary["command_lag_ms"];

@@ -78,7 +78,7 @@ TEST(SwarmRunFaults, KilledAgentStopsItsRobotAndTheRunCompletes) {
   const std::string out = run.Output();
   EXPECT_NE(out.find("swarm run: agent-2 ended with killed by signal 9"), std::string::npos) << out;
 
-  // simworld stopped robot 2: no command for a recent frame (0.1 s), or none received (0.5 s).
+  // simworld stopped robot 2: none received for 0.5 s, or none for a frame of the last 0.5 s.
   const std::string world = ReadText(run.ProcessLog("simworld"));
   EXPECT_NE(world.find("robot 2: no command for "), std::string::npos) << world;
 
