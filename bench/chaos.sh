@@ -92,9 +92,15 @@ echo "chaos: $MINUTES min, seed $SEED, loss $LOSS_PERMILLE permille, agents ${AG
 echo "start_ns,end_ns,victim,action,detail" >"$OUT/faults.csv"
 VICTIMS=(coordinator standby "${AGENT_IDS[@]/#/agent-}")
 sleep 3
+RC_ALL=0
 while (($(date +%s) < T_END)) && kill -0 "$WORLD" 2>/dev/null; do
   victim=${VICTIMS[RANDOM % ${#VICTIMS[@]}]}
   pid=${PID[$victim]}
+  if ! kill -0 "$pid" 2>/dev/null; then # a fault ends every time; nothing may die by itself
+    echo "chaos: $victim (pid $pid) is not running: it ended by itself (logs/$victim.log)" >&2
+    RC_ALL=1
+    break
+  fi
   if ((RANDOM % 2)); then
     d=$(rand_s 0.1 "$MAX_FAULT_S")
     t0=$(now_ns)
@@ -126,7 +132,6 @@ echo "chaos: $(($(wc -l <"$OUT/faults.csv") - 1)) faults injected; waiting for t
 # The world ends the run; the rest exit on its RunControl (bounded here).
 WORLD_RC=0
 wait "$WORLD" || WORLD_RC=$?
-RC_ALL=0
 for label in "${!PID[@]}"; do
   [[ $label == simworld ]] && continue
   for _ in $(seq 300); do kill -0 "${PID[$label]}" 2>/dev/null || break; sleep 0.1; done
