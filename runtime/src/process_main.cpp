@@ -1,5 +1,6 @@
 #include "swarm/runtime/process_main.hpp"
 
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
@@ -10,6 +11,11 @@
 
 namespace swarm::runtime {
 
+namespace {
+/// Blocks of this size or more are mmapped (and unmapped when freed), see ProcessMain.
+constexpr int kMmapThresholdBytes = 256 * 1024;
+}  // namespace
+
 int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
                 const CommonOptions& common, const ProcessBody& body) {
   try {
@@ -18,6 +24,13 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   BlockStopSignals();  // before the Bus starts Cyclone's threads
+  // Cyclone's receive buffers are 1 MiB rings (Sizing/ReceiveBufferSize), allocated as they
+  // fill and freed once drained. glibc raises its mmap threshold to a block's size when an
+  // mmapped block is freed, so every later ring came from a thread arena instead, whose holes
+  // small allocations split: RSS rose ~95 kB/min in simworld over 30 minutes (bench/soak.sh)
+  // while the heap in use stayed flat (heaptrack). A fixed threshold keeps rings mmapped, and
+  // a freed ring goes back to the system.
+  mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
   try {
     InitLogging(spec.name, common.log_level);
     std::optional<LoadedScenario> loaded;
