@@ -16,9 +16,9 @@ swarm_add_gtest(integration_lockstep_step_test
   TIMEOUT 300)
 add_dependencies(integration_lockstep_step_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
 
-# Faults injected into real-time `swarm run`s (a killed agent, SIGINT to the launcher, SIGTERM to
-# the coordinator): short runs, DDS domains 171-173. The test joins the run's domain (loopback)
-# to inject each fault at a known tick.
+# Faults injected into `swarm run`s (real time: a killed agent, SIGINT to the launcher, SIGTERM
+# to the coordinator; lockstep: the recorder paused): short runs, DDS domains 171-173 and 176.
+# The test joins the run's domain (loopback) to inject each fault at a known tick.
 swarm_add_gtest(integration_faults_test
   SOURCES faults_test.cpp
   LIBS swarm::sim swarm::scenario swarm::runtime swarm::launch nlohmann_json::nlohmann_json
