@@ -1,10 +1,11 @@
 # swarm-mocap: the motion-capture bridge (VRPN client and/or ROS 2 PoseStamped reader ->
 # swarm/pose, or a recorded log.csv or run.mcap replayed), in place of simworld.
-# The library holds the pure parts (wire format, config, frame mapping, staleness) and the
-# bridge loop; main.cpp only parses options and publishes.
+# The library holds the pure parts (wire format, config, frame mapping, staleness), the VRPN
+# connection (its socket, the handshake), the frame publisher and the bridge loop; main.cpp only parses options and publishes.
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
-add_library(swarm_mocap src/vrpn.cpp src/config.cpp src/bridge.cpp src/ros2_source.cpp
+add_library(swarm_mocap src/vrpn.cpp src/config.cpp src/socket.cpp src/vrpn_connection.cpp
+                        src/body_table.cpp src/bridge.cpp src/drop_log.cpp src/ros2_source.cpp
                         src/replay.cpp)
 add_library(swarm::mocap ALIAS swarm_mocap)
 target_include_directories(swarm_mocap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -107,15 +107,8 @@ void WaitForConsumers(runtime::WorldLink& link, const Options& o,
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "swarm-mocap: publishes swarm/pose in place of swarm-simworld, from a "
-      "motion-capture system (VRPN and/or ROS 2 PoseStamped, --config) or a recorded log.csv "
-      "(--replay)"};
-  runtime::CommonOptions common;
-  Options o;
+/// The flags of both modes and their rules.
+void AddOptions(CLI::App& app, runtime::CommonOptions& common, Options& o) {
   runtime::AddCommonOptions(app, common, runtime::ScenarioNeed::kOptionalFile);
   auto* config_opt =
       app.add_option("--config", o.config_file,
@@ -136,7 +129,7 @@ int main(int argc, char** argv) {
                    "Before the first frame, wait for the coordinator, every agent and the "
                    "recorder to be ready (needs --scenario)");
   app.add_flag(
-         "--no-recorder", [&](std::int64_t) { o.expect_recorder = false; },
+         "--no-recorder", [&o](std::int64_t) { o.expect_recorder = false; },
          "--wait-ready: do not wait for a recorder")
       ->needs(wait_ready);
   app.add_option("--wait-readers", o.wait_readers,
@@ -165,34 +158,91 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError("--wait-ready", "needs --scenario (it names the agents)");
     }
   });
+}
 
-  mocap::BridgeConfig config;
-  mocap::ReplayLog log;
+/// The source of either mode, loaded before joining DDS.
+struct Source {
+  mocap::BridgeConfig config;  ///< Live.
+  mocap::ReplayLog log;        ///< Replay.
+};
+
+/// Loads the config or the log; with a scenario, its robot ids must be the source's. Throws
+/// ConfigError naming the file.
+void LoadSource(const Options& o, const std::string& scenario_file,
+                const std::optional<runtime::LoadedScenario>& loaded, Source& source) {
+  const bool replay = !o.replay_file.empty();
+  std::set<int> source_ids;
+  if (replay) {
+    source.log = mocap::LoadReplayLogFile(o.replay_file);
+    source_ids.insert(source.log.robot_ids.begin(), source.log.robot_ids.end());
+  } else {
+    source.config = mocap::LoadBridgeConfigFile(o.config_file);
+    const auto ids = source.config.RobotIds();
+    source_ids.insert(ids.begin(), ids.end());
+  }
+  if (!loaded) return;
+  std::set<int> scenario_ids;
+  for (const RobotSpec& r : loaded->scenario.robots) scenario_ids.insert(r.id);
+  if (scenario_ids != source_ids) {
+    throw config::ConfigError(scenario_file, "", "",
+                              "robot ids " + IdList(scenario_ids) + " are not the " +
+                                  (replay ? "log's " : "config's ") + IdList(source_ids) + " (" +
+                                  (replay ? o.replay_file : o.config_file) + ")");
+  }
+}
+
+/// Plays the log; kFinished after the last row (and one recorded period), kAborted on a stop.
+runtime::RunState Replay(const Options& o, const mocap::ReplayLog& log, int domain,
+                         const mocap::Bridge::Publish& publish, const runtime::StopSignals& stop) {
+  spdlog::info("replaying {} rows of {} robots from {} ({:.3f} s recorded) at speed {}, domain {}",
+               log.rows.size(), log.robot_ids.size(), o.replay_file, log.Span(), o.speed, domain);
+  const std::size_t played =
+      mocap::PlayReplay(log, o.speed, publish, [&] { return stop.Requested(); });
+  if (played < log.rows.size()) {
+    spdlog::info("stop signal {}: {} of {} rows published", stop.signal_number(), played,
+                 log.rows.size());
+    return runtime::RunState::kAborted;
+  }
+  // One recorded period after the last row, so the last frame's commands can arrive first.
+  const double period = log.rows.size() > 1 ? log.Span() / double(log.rows.size() - 1) : 0.0;
+  std::this_thread::sleep_for(std::chrono::duration<double>(period / o.speed));
+  spdlog::info("end of log: {} rows published", played);
+  return runtime::RunState::kFinished;
+}
+
+/// Runs the bridge until a stop signal (a live session's normal end).
+void Live(const mocap::BridgeConfig& config, runtime::ProcessContext& c, int domain,
+          const std::string& identity, const mocap::Bridge::Publish& publish) {
+  spdlog::info("publishing {} robots at {} Hz, domain {}; stale after {} s",
+               config.RobotIds().size(), config.rate_hz, domain, config.stale_after_s);
+  // The tracking nodes' own domain, when it is not the run's.
+  std::optional<dds::Participant> ros2_domain;
+  if (!config.ros2.bodies.empty() && config.ros2.domain.value_or(domain) != domain) {
+    ros2_domain.emplace(*config.ros2.domain, std::nullopt,
+                        dds::Qos().userdata(identity + " [ROS 2 domain " +
+                                            std::to_string(*config.ros2.domain) + "]"));
+  }
+  mocap::Bridge bridge(config, publish, ros2_domain ? &*ros2_domain : &c.bus.participant());
+  bridge.Run([&] { return c.stop.Requested(); });
+  spdlog::info("stop signal {}: ending the run after {} frames", c.stop.signal_number(),
+               bridge.frames());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "swarm-mocap: publishes swarm/pose in place of swarm-simworld, from a "
+      "motion-capture system (VRPN and/or ROS 2 PoseStamped, --config) or a recorded log.csv "
+      "(--replay)"};
+  runtime::CommonOptions common;
+  Options o;
+  AddOptions(app, common, o);
+  Source source;
   // Bad input (config, log, scenario, ids that differ) ends here, before joining DDS.
   const runtime::ProcessSpec spec{"swarm-mocap", runtime::ScenarioNeed::kOptionalFile,
                                   [&](const std::optional<runtime::LoadedScenario>& loaded) {
-                                    const bool replay_mode = !o.replay_file.empty();
-                                    std::set<int> source_ids;
-                                    if (replay_mode) {
-                                      log = mocap::LoadReplayLogFile(o.replay_file);
-                                      source_ids.insert(log.robot_ids.begin(), log.robot_ids.end());
-                                    } else {
-                                      config = mocap::LoadBridgeConfigFile(o.config_file);
-                                      const auto ids = config.RobotIds();
-                                      source_ids.insert(ids.begin(), ids.end());
-                                    }
-                                    if (!loaded) return;
-                                    std::set<int> scenario_ids;
-                                    for (const RobotSpec& r : loaded->scenario.robots)
-                                      scenario_ids.insert(r.id);
-                                    if (scenario_ids != source_ids) {
-                                      throw config::ConfigError(
-                                          common.scenario_file, "", "",
-                                          "robot ids " + IdList(scenario_ids) + " are not the " +
-                                              (replay_mode ? "log's " : "config's ") +
-                                              IdList(source_ids) + " (" +
-                                              (replay_mode ? o.replay_file : o.config_file) + ")");
-                                    }
+                                    LoadSource(o, common.scenario_file, loaded, source);
                                   }};
   return runtime::ProcessMain(app, argc, argv, spec, common, [&](runtime::ProcessContext& c) {
     std::optional<msg::ScenarioDoc> doc;
@@ -201,43 +251,16 @@ int main(int argc, char** argv) {
     WaitForConsumers(link, o, c.loaded, c.stop);
 
     std::optional<std::uint64_t> last_tick;
-    auto publish = [&](const msg::PoseFrame& frame) {
+    const mocap::Bridge::Publish publish = [&](const msg::PoseFrame& frame) {
       link.Publish(frame);
       last_tick = frame.tick;
     };
     runtime::RunState end = runtime::RunState::kFinished;
     if (!o.replay_file.empty()) {
-      spdlog::info(
-          "replaying {} rows of {} robots from {} ({:.3f} s recorded) at speed {}, domain {}",
-          log.rows.size(), log.robot_ids.size(), o.replay_file, log.Span(), o.speed, common.domain);
-      const std::size_t played =
-          mocap::PlayReplay(log, o.speed, publish, [&] { return c.stop.Requested(); });
-      if (played < log.rows.size()) {
-        end = runtime::RunState::kAborted;
-        spdlog::info("stop signal {}: {} of {} rows published", c.stop.signal_number(), played,
-                     log.rows.size());
-      } else {
-        // One recorded period after the last row, so the last frame's commands can arrive first.
-        const double period = log.rows.size() > 1 ? log.Span() / double(log.rows.size() - 1) : 0.0;
-        std::this_thread::sleep_for(std::chrono::duration<double>(period / o.speed));
-        spdlog::info("end of log: {} rows published", played);
-      }
+      end = Replay(o, source.log, common.domain, publish, c.stop);
     } else {
-      spdlog::info("publishing {} robots at {} Hz, domain {}; stale after {} s",
-                   config.RobotIds().size(), config.rate_hz, common.domain, config.stale_after_s);
-      // The tracking nodes' own domain, when it is not the run's.
-      std::optional<dds::Participant> ros2_domain;
-      if (!config.ros2.bodies.empty() &&
-          config.ros2.domain.value_or(common.domain) != common.domain) {
-        ros2_domain.emplace(
-            *config.ros2.domain, std::nullopt,
-            dds::Qos().userdata(runtime::PeerIdentity("swarm-mocap", argc, argv) +
-                                " [ROS 2 domain " + std::to_string(*config.ros2.domain) + "]"));
-      }
-      mocap::Bridge bridge(config, publish, ros2_domain ? &*ros2_domain : &c.bus.participant());
-      bridge.Run([&] { return c.stop.Requested(); });
-      spdlog::info("stop signal {}: ending the run after {} frames", c.stop.signal_number(),
-                   bridge.frames());
+      Live(source.config, c, common.domain, runtime::PeerIdentity("swarm-mocap", argc, argv),
+           publish);
     }
     spdlog::info("publishing RunControl {{tick {}, {}}}", last_tick.value_or(0),
                  end == runtime::RunState::kFinished ? "finished" : "aborted");

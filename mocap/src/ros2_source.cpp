@@ -5,10 +5,10 @@
 #include <array>
 #include <string>
 
-#include "drop_log.hpp"
 #include "ros2.h"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/ros2.hpp"
+#include "swarm/mocap/drop_log.hpp"
 
 namespace swarm::mocap {
 

@@ -55,3 +55,11 @@ swarm_add_gtest(mocap_replay_mcap_test
   LABELS integration
   TIMEOUT 120)
 add_dependencies(mocap_replay_mcap_test swarm swarm-mocap swarm-coordinator swarm-agent swarm-recorder)
+
+# The bridge's socket layer in-process: the move-only fd type, partial and failed sends, and a
+# VrpnConnection against the scripted server on loopback (no DDS).
+find_package(spdlog REQUIRED)
+swarm_add_gtest(mocap_vrpn_connection_test
+  SOURCES vrpn_connection_test.cpp
+  LIBS swarm::mocap spdlog::spdlog
+  LABELS quick)

@@ -2,7 +2,8 @@
 // A scripted VRPN tracker server for the bridge's tests: loopback TCP only, the cookie
 // exchange, sender/type descriptions with ids deliberately different from the client's, then
 // whatever the test sends (Pos_Quat reports, other message types, raw garbage). It can drop its
-// client, close entirely (the server "goes away") and listen again on the same port.
+// client (or reset it), close entirely (the server "goes away") and listen again on the same
+// port.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -79,8 +80,7 @@ class TestVrpnServer {
 
   /// One Pos_Quat report of `sender` with header time (sec, usec).
   void SendPose(std::int32_t sensor, std::array<double, 3> pos, std::array<double, 4> quat,
-                std::int32_t sec = 0, std::int32_t usec = 0,
-                std::int32_t sender = kTrackerSender) {
+                std::int32_t sec = 0, std::int32_t usec = 0, std::int32_t sender = kTrackerSender) {
     mocap::vrpn::Message m;
     m.sender = sender;
     m.type = kPosQuatType;
@@ -116,6 +116,14 @@ class TestVrpnServer {
   void DropClient() {
     if (client_ >= 0) ::close(client_);
     client_ = -1;
+  }
+  /// Drops the client with a TCP reset (SO_LINGER 0) instead of an orderly close: what was
+  /// sent stays readable on the client's side, its next send fails (ECONNRESET or EPIPE).
+  void ResetClient() {
+    if (client_ < 0) return;
+    const linger hard{1, 0};
+    setsockopt(client_, SOL_SOCKET, SO_LINGER, &hard, sizeof hard);
+    DropClient();
   }
   /// The server goes away: client and listener closed.
   void Close() {

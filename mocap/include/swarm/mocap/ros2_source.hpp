@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "swarm/dds/entity.hpp"
-#include "swarm/mocap/bridge.hpp"
+#include "swarm/mocap/body_table.hpp"
 #include "swarm/mocap/config.hpp"
 
 namespace swarm::mocap {

@@ -1,9 +1,7 @@
 #pragma once
-// Warnings about dropped reports, shared by the bridge's VRPN connections and its ROS 2 source:
-// at most one line per source, reason and second; the counts are in the bridge's periodic
-// summary.
-
-#include <spdlog/spdlog.h>
+/// @file Warnings about dropped reports, shared by the bridge's VRPN connections and its ROS 2
+/// source: at most one line per source, reason and second; the counts are in the bridge's periodic
+/// summary.
 
 #include <cstdint>
 #include <map>
@@ -27,12 +25,7 @@ class DropLog {
 
   /// Logs "SOURCE: dropped a report: REASON (counted, not published)" unless the same reason
   /// was logged less than a second before `now_mono_ns`.
-  void Note(const std::string& reason, std::int64_t now_mono_ns) {
-    const auto [last, fresh] = last_ns_.emplace(reason, now_mono_ns);
-    if (!fresh && now_mono_ns - last->second < 1'000'000'000) return;
-    last->second = now_mono_ns;
-    spdlog::warn("{}: dropped a report: {} (counted, not published)", source_, reason);
-  }
+  void Note(const std::string& reason, std::int64_t now_mono_ns);
 
  private:
   std::string source_;

@@ -1,0 +1,14 @@
+#include "swarm/mocap/drop_log.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace swarm::mocap::internal {
+
+void DropLog::Note(const std::string& reason, std::int64_t now_mono_ns) {
+  const auto [last, fresh] = last_ns_.emplace(reason, now_mono_ns);
+  if (!fresh && now_mono_ns - last->second < 1'000'000'000) return;
+  last->second = now_mono_ns;
+  spdlog::warn("{}: dropped a report: {} (counted, not published)", source_, reason);
+}
+
+}  // namespace swarm::mocap::internal
