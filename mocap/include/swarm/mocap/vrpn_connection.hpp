@@ -24,12 +24,17 @@
 
 namespace swarm::mocap {
 
+/// One server's connection, driven by its owner's poll() loop (Bridge::Run, or a test step by
+/// step): Step, then poll PollEntry(), then OnEvents with what poll() returned. Not copyable
+/// (one owner of the socket); the bridge holds each by pointer.
 class VrpnConnection {
  public:
   /// `trackers`: the config's trackers on this server (host and port of the first). The first
   /// attempt is due at once.
   VrpnConnection(const std::vector<TrackerConfig>& trackers, const FrameMapping& frame,
                  double quaternion_tolerance, double reconnect_max_s);
+  VrpnConnection(const VrpnConnection&) = delete;
+  VrpnConnection& operator=(const VrpnConnection&) = delete;
 
   /// Starts a connection attempt when idle and the retry is due at `now_mono_ns`.
   void Step(std::int64_t now_mono_ns);
