@@ -2,8 +2,8 @@
 // (this same binary, `sim` or `run --lockstep`) and the saturation study with `sim`, then calls
 // report/plot.py, which draws the figures and writes the results page with the claims table from
 // the logs and summaries.
-// --log-source mcap: the logs plot.py reads are each run's run.mcap, exported to the log.csv
-// format (runlog::WriteLogCsv) as runs/NAME/log-from-mcap.csv.
+// --log-source mcap: the logs plot.py reads are each distributed run's run.mcap, exported to the
+// log.csv format (runlog::WriteLogCsv) as runs/NAME/log-from-mcap.csv (the study's stay log.csv).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -384,10 +384,11 @@ bool RunAll(const ReportOptions& o, std::vector<Job>& jobs) {
   return true;
 }
 
-// --log-source mcap: every run's log.csv again, from its run.mcap.
+// --log-source mcap: every distributed run's log.csv again, from its run.mcap. The study runs
+// in-process (no recorder, no run.mcap): its logs stay log.csv.
 void ExportMcapLogs(std::vector<Job>& jobs) {
   for (Job& j : jobs) {
-    if (!j.ok) continue;
+    if (!j.ok || j.group == "study") continue;
     j.log = j.out / "log-from-mcap.csv";
     try {
       runlog::WriteLogCsv(j.out / "run.mcap", j.log);
