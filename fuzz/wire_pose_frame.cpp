@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   reader.Read<swarm_msg_PoseFrame>(data, size, [&](const swarm_msg_PoseFrame& wire) {
     const swarm::msg::PoseFrame frame = swarm::msg::FromWire(wire);
     FUZZ_CHECK(frame.poses.size() == wire.poses._length, "FromWire copies every entry");
-    const swarm::runtime::FrameReading r = swarm::runtime::ReadPoseFrame(scenario, swarm::fuzz::WireIds(), frame);
+    const swarm::runtime::FrameReading r =
+        swarm::runtime::ReadPoseFrame(scenario, swarm::fuzz::WireIds(), frame);
     FUZZ_CHECK(r.tick == frame.tick && r.stamp_ns == frame.stamp_ns, "tick and stamp kept");
     FUZZ_CHECK(r.poses.size() == scenario.robots.size() && r.present.size() == r.poses.size(),
                "one slot per robot");

@@ -30,9 +30,9 @@ void CheckProcessConfigs(const deploy::Deployment& d) {
         for (const RobotSpec& r : d.scenario.robots) want.push_back(r.id);
         std::sort(want.begin(), want.end());
         if (mocap::LoadBridgeConfigFile(p.config.string()).RobotIds() != want) {
-          throw deploy::ConfigError(p.config.string(), "", "",
-                                    "its robots are not the scenario's (" +
-                                        d.scenario_file.string() + ")");
+          throw deploy::ConfigError(
+              p.config.string(), "", "",
+              "its robots are not the scenario's (" + d.scenario_file.string() + ")");
         }
       }
     }

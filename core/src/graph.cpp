@@ -83,8 +83,8 @@ void InvertLowerInPlace(Eigen::Ref<Eigen::MatrixXd> c) {
   auto a = c.topLeftCorner(n1, n1);
   auto x = c.bottomLeftCorner(n2, n1);
   auto d = c.bottomRightCorner(n2, n2);
-  d.triangularView<Eigen::Lower>().solveInPlace(x);                      // D^-1 X
-  a.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(x);   // D^-1 X A^-1
+  d.triangularView<Eigen::Lower>().solveInPlace(x);                     // D^-1 X
+  a.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(x);  // D^-1 X A^-1
   x = -x;
   InvertLowerInPlace(a);
   InvertLowerInPlace(d);

@@ -117,7 +117,8 @@ ReplayLog ParseReplayLog(std::string_view text, const std::string& file) {
   }
   for (int d = 0; d < 5; ++d) {
     const std::size_t col = 2 + robot_cells + d;
-    if (header[col] != kDiagnostics[d]) header_fail(col, std::string("expected ") + kDiagnostics[d]);
+    if (header[col] != kDiagnostics[d])
+      header_fail(col, std::string("expected ") + kDiagnostics[d]);
   }
 
   // Rows.
@@ -146,7 +147,8 @@ ReplayLog ParseReplayLog(std::string_view text, const std::string& file) {
     row.t_s = values[0];
     const std::string tick_what = "column tick = " + Shown(cells[1]);
     std::uint64_t tick = 0;
-    const auto [end, ec] = std::from_chars(cells[1].data(), cells[1].data() + cells[1].size(), tick);
+    const auto [end, ec] =
+        std::from_chars(cells[1].data(), cells[1].data() + cells[1].size(), tick);
     if (ec != std::errc() || end != cells[1].data() + cells[1].size()) {
       Fail(file, line_no, tick_what, "not a non-negative integer");
     }
@@ -231,7 +233,8 @@ msg::PoseFrame ReplayFrame(const ReplayLog& log, const ReplayRow& row) {
 std::size_t PlayReplay(const ReplayLog& log, double speed,
                        const std::function<void(const msg::PoseFrame&)>& publish,
                        const std::function<bool()>& stop) {
-  if (!(speed > 0.0) || !std::isfinite(speed)) throw std::invalid_argument("replay speed must be > 0");
+  if (!(speed > 0.0) || !std::isfinite(speed))
+    throw std::invalid_argument("replay speed must be > 0");
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const double t0 = log.rows.empty() ? 0.0 : log.rows.front().t_s;
@@ -243,7 +246,8 @@ std::size_t PlayReplay(const ReplayLog& log, double speed,
       if (stop()) return published;
       const auto now = Clock::now();
       if (now >= due) break;
-      std::this_thread::sleep_for(std::min<Clock::duration>(due - now, std::chrono::milliseconds(50)));
+      std::this_thread::sleep_for(
+          std::min<Clock::duration>(due - now, std::chrono::milliseconds(50)));
     }
     publish(ReplayFrame(log, row));
     ++published;

@@ -46,8 +46,8 @@ Summary SimulateToDirectory(const Scenario& scenario, const std::filesystem::pat
                             const Progress& progress) {
   std::filesystem::create_directories(out_dir);
   CsvLogWriter log(out_dir / "log.csv", scenario);
-  const Summary summary =
-      RunReference(scenario, [&](const TickRecord& r) { log.Write(r); }, progress);
+  const Summary summary = RunReference(
+      scenario, [&](const TickRecord& r) { log.Write(r); }, progress);
   log.Close();
   WriteSummary(out_dir / "summary.json", summary, scenario);
   return summary;

@@ -101,7 +101,8 @@ TEST(Controller, PotentialGradientMatchesFiniteDifferencesForBothLaws) {
       }
       const double d = std::exp(AnalyzeGraph(x, b).log_det_m);
       for (ConnectivityLaw law : {ConnectivityLaw::kBounded, ConnectivityLaw::kLambda2Max}) {
-        for (const Gains gains : {Gains{1.0, 1.0, 1.0}, Gains{2.0, 0.5, 0.1}, Gains{1.0, 0.0, 0.0}}) {
+        for (const Gains gains :
+             {Gains{1.0, 1.0, 1.0}, Gains{2.0, 0.5, 0.1}, Gains{1.0, 0.0, 0.0}}) {
           const ControllerParams p = MakeParams(law, b, {0.5 * d, 2.0 * d}, avoid, gains);
           const ConnectivityTerms terms = ComputeConnectivityTerms(x, p);
           const auto v = [&](const Positions& y) { return TotalPotential(y, goals, p); };

@@ -12,8 +12,8 @@
 #include <random>
 #include <set>
 #include <string>
-#include <vector>
 #include <utility>
+#include <vector>
 
 #include "random_config.hpp"
 
@@ -245,8 +245,8 @@ TEST(Graph, EdgesAreExactlyTheTransitionPairsWithTheirResistances) {
         double foster = 0.0;
         for (int i = 0; i < n; ++i) {
           for (int j = i + 1; j < n; ++j) {
-            foster += EdgeWeight((x.col(i) - x.col(j)).norm(), b) *
-                      (g(i, i) + g(j, j) - 2.0 * g(i, j));
+            foster +=
+                EdgeWeight((x.col(i) - x.col(j)).norm(), b) * (g(i, i) + g(j, j) - 2.0 * g(i, j));
           }
         }
         EXPECT_NEAR(foster, n - 1.0, 1e-8 * n);
@@ -264,7 +264,8 @@ TEST(Graph, LogDetGradientMatchesFiniteDifferences) {
   for (const BumpParams& b : BothBumps()) {
     for (int n : {2, 3, 5, 10, 20, 35, 50}) {
       for (int rep = 0; rep < 2; ++rep) {
-        const Positions x = test::RandomConnectedConfig(rng, n, b, {.min_separation_m = 0.05 * b.rho1_m});
+        const Positions x =
+            test::RandomConnectedConfig(rng, n, b, {.min_separation_m = 0.05 * b.rho1_m});
         const GraphAnalysis a = AnalyzeGraph(x, b);
         const auto log_d = [&](const Positions& y) { return LogDetM(Laplacian(y, b)); };
         const double h = 1e-4 * b.rho2_m;
@@ -311,8 +312,7 @@ TEST(Graph, LogDetGradientIgnoresEdgesOfOtherRobotsAndSumsToZero) {
 
 TEST(Graph, MinPairDistance) {
   Positions x(2, 4);
-  x << 0.0, 3.0, 0.0, 1.0,
-       0.0, 4.0, 2.0, 1.0;
+  x << 0.0, 3.0, 0.0, 1.0, 0.0, 4.0, 2.0, 1.0;
   EXPECT_DOUBLE_EQ(MinPairDistance(x), std::sqrt(2.0));
   Positions two(2, 2);
   two << 0.0, 0.0, 0.0, 0.0;

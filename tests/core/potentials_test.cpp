@@ -57,7 +57,8 @@ TEST(Connectivity, BetaAndVcAtOrBelowAlphaAreZeroAsTheFormulaGives) {
 }
 
 TEST(Connectivity, BetaBlowsUpAsDApproachesAlpha) {
-  for (const ConnectivityParams p : {ConnectivityParams{2.0, 10.0}, ConnectivityParams{0.5, 64.0}}) {
+  for (const ConnectivityParams p :
+       {ConnectivityParams{2.0, 10.0}, ConnectivityParams{0.5, 64.0}}) {
     double prev = 0.0;
     for (double eps : {1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8}) {
       const double b = Beta(std::log(p.alpha * (1.0 + eps)), p);
@@ -147,7 +148,8 @@ TEST(Connectivity, GradientOfVcMatchesFiniteDifferences) {
   for (const BumpParams& b : BothBumps()) {
     for (int n : {2, 3, 6, 12, 25, 50}) {
       for (int variant = 0; variant < 2; ++variant) {
-        const Positions x = test::RandomConnectedConfig(rng, n, b, {.min_separation_m = 0.05 * b.rho1_m});
+        const Positions x =
+            test::RandomConnectedConfig(rng, n, b, {.min_separation_m = 0.05 * b.rho1_m});
         const GraphAnalysis a = AnalyzeGraph(x, b);
         ASSERT_TRUE(a.connected);
         const double d = std::exp(a.log_det_m);
@@ -249,7 +251,8 @@ TEST(Avoidance, TotalIsTheSumOverPairs) {
     double sum = 0.0;
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        if (i != j) sum += 0.5 * PairAvoidancePotential((x.col(i) - x.col(j)).norm(), kAvoidTableOne);
+        if (i != j)
+          sum += 0.5 * PairAvoidancePotential((x.col(i) - x.col(j)).norm(), kAvoidTableOne);
       }
     }
     EXPECT_NEAR(AvoidancePotential(x, kAvoidTableOne), sum, 1e-12 * (1.0 + sum));

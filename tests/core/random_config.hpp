@@ -61,7 +61,8 @@ inline Positions RandomConnectedConfig(std::mt19937& rng, int n, const BumpParam
         const double t = opt.step_lo + (opt.step_hi - opt.step_lo) * unit(rng);
         const double len = bump.rho1_m + t * band;
         const double phi = 2.0 * std::numbers::pi * unit(rng);
-        const Eigen::Vector2d cand = x.col(parent) + len * Eigen::Vector2d(std::cos(phi), std::sin(phi));
+        const Eigen::Vector2d cand =
+            x.col(parent) + len * Eigen::Vector2d(std::cos(phi), std::sin(phi));
         placed = true;
         for (int j = 0; j < k; ++j) {
           const double d = (cand - x.col(j)).norm();
@@ -140,4 +141,3 @@ inline bool GradientMatches(const Eigen::Vector2d& analytic, const Eigen::Vector
 }
 
 }  // namespace swarm::test
-

@@ -107,8 +107,7 @@ TEST(Scenario, ControlledRobotCommandsFollowTheController) {
     const Positions x = PositionsOf(st.poses);
     const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
     for (int k : {0, 1}) {
-      const Eigen::Vector2d grad =
-          PotentialGradient(k, x, s.robots[k].goal_m, s.controller, terms);
+      const Eigen::Vector2d grad = PotentialGradient(k, x, s.robots[k].goal_m, s.controller, terms);
       const Command c = RobotCommand(s, k, st.poses, x, terms);
       const Command expected = model == RobotModel::kUnicycle
                                    ? UnicycleCommand(grad, st.poses[k].theta_rad, s.unicycle)
@@ -184,14 +183,14 @@ TEST(Scenario, StepWorldUnicycleCircle) {
   std::vector<Command> cmds(3);
   const Positions x0 = PositionsOf(st.poses);
   cmds[2] = RobotCommand(s, 2, st.poses, x0, ComputeConnectivityTerms(x0, s.controller));
-  cmds[1].omega_radps = 10.0;  // clipped to 4 rad/s
+  cmds[1].omega_radps = 10.0;                                        // clipped to 4 rad/s
   const std::int64_t ticks = std::llround(period * s.tick_rate_hz);  // 2513 ticks ~ period
   double worst = 0.0;
   for (std::int64_t t = 0; t < ticks; ++t) {
     const std::vector<Command> applied = StepWorld(s, cmds, st);
     EXPECT_EQ(applied[1].omega_radps, 4.0);
-    worst = std::max(worst, std::abs(
-        (Eigen::Vector2d(st.poses[2].x_m, st.poses[2].y_m) - centre).norm() - 1.2));
+    worst = std::max(
+        worst, std::abs((Eigen::Vector2d(st.poses[2].x_m, st.poses[2].y_m) - centre).norm() - 1.2));
   }
   EXPECT_EQ(st.tick, ticks);
   EXPECT_LT(worst, 1e-11);

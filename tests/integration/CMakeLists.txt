@@ -7,7 +7,8 @@ swarm_add_gtest(integration_lockstep_test
 add_dependencies(integration_lockstep_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
 
 # Common saturation and the guard (the saturation study's modes) in lockstep processes: log.csv
-# byte for byte and summary.json's measures as `swarm sim`'s. DDS domains 168, 169, 174, 175.
+# byte for byte and summary.json's measures as `swarm sim`'s (DDS domains 168, 169, 174, 175);
+# and in real time, 2 s each (183, 184).
 find_package(nlohmann_json 3 REQUIRED)
 swarm_add_gtest(integration_lockstep_step_test
   SOURCES lockstep_step_test.cpp

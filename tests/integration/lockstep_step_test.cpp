@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -100,6 +101,41 @@ INSTANTIATE_TEST_SUITE_P(
         // ... and for unicycles (the arc of (v, omega)).
         StepCase{"experiment3_unlimited_guard", "experiment3", "", "{}", 175,
                  "guard_connectivity_ticks"}),
+    [](const auto& info) { return info.param.name; });
+
+// Real time: the same modes run as a user runs them (no lockstep), 2 s each. The coordinator's
+// factor reaches the recorder (its measures are counted from the Connectivity samples) and the
+// run ends cleanly. Real time holds a late command for another tick, so the guard's prediction is
+// not the world's there: disconnected ticks are recorded, not asserted.
+class RealTimeStepScale : public ::testing::TestWithParam<StepCase> {};
+
+TEST_P(RealTimeStepScale, RunsAndCountsTheFactor) {
+  const StepCase& c = GetParam();
+  const fs::path dir = testing::TestDir("realtime_step_" + c.name);
+  const fs::path file = dir / (c.scenario + ".yaml");
+  std::istringstream in(Variant(c));
+  std::ofstream yaml(file);
+  for (std::string line; std::getline(in, line);)
+    yaml << (line.rfind("duration:", 0) == 0 ? "duration: 2" : line) << '\n';
+  yaml.close();
+  const auto run =
+      testing::RunCommand(testing::Program("swarm") + " run " + file.string() + " --out " +
+                          (dir / "run").string() + " --domain " + std::to_string(c.domain));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto summary = nlohmann::json::parse(ReadText(dir / "run" / "summary.json"));
+  EXPECT_GT(summary[c.must_count].get<int>(), 0) << c.must_count << "\n" << summary.dump(2);
+  EXPECT_GT(summary["ticks"].get<int>(), 0);
+  RecordProperty("disconnected_ticks", summary["disconnected_ticks"].dump());
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    StudyModes, RealTimeStepScale,
+    ::testing::Values(StepCase{"experiment2_common_guard", "experiment2",
+                               "limits: {v_max: 0.5, omega_max: 3.9, saturation: common}",
+                               "{margin: 0.001}", 183, "saturated_ticks"},
+                      StepCase{"disconnected_goals_unlimited_guard", "disconnected_goals", "", "{}",
+                               184, "guard_shortened_ticks"}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

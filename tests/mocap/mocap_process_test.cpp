@@ -40,10 +40,11 @@ struct Rig {
         server(),
         bus(domain),
         reader(bus.pose(), t::PoseQos(256)),
-        bridge("swarm-mocap",
-               {testing::Program("swarm-mocap"), "--config", WriteConfig(dir, server.port()).string(),
-                "--domain", std::to_string(domain), "--log-level", "debug"},
-               dir / "mocap.log") {}
+        bridge(
+            "swarm-mocap",
+            {testing::Program("swarm-mocap"), "--config", WriteConfig(dir, server.port()).string(),
+             "--domain", std::to_string(domain), "--log-level", "debug"},
+            dir / "mocap.log") {}
   /// Sends reports of the given sensors every 10 ms and collects frames until `done` or the
   /// timeout; true if done.
   bool Pump(const std::vector<int>& sensors, std::chrono::milliseconds timeout,
@@ -52,10 +53,12 @@ struct Rig {
     while (Clock::now() < deadline) {
       if (server.connected()) {
         ++usec;
-        for (int s : sensors) server.SendPose(s, {x0 + s, 0.5 * s, 0.3}, Yaw(0.2 * (s + 1)), kEpoch, usec);
+        for (int s : sensors)
+          server.SendPose(s, {x0 + s, 0.5 * s, 0.3}, Yaw(0.2 * (s + 1)), kEpoch, usec);
       }
       bool hit = false;
-      for (const auto& f : reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
+      for (const auto& f :
+           reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
         last = f;
         ++frames;
         if (done(f)) hit = true;
@@ -77,7 +80,8 @@ struct Rig {
 
 bool AllValid(const msg::PoseFrame& f) {
   if (f.poses.size() != 2) return false;
-  for (const auto& p : f.poses) if (!p.valid) return false;
+  for (const auto& p : f.poses)
+    if (!p.valid) return false;
   return true;
 }
 
@@ -132,10 +136,10 @@ TEST(MocapProcess, DropsGarbageAndResynchronisesAfterABrokenStream) {
     rig.server.SendPose(0, {nan, 0, 0}, Yaw(0), kEpoch, 1);
     rig.server.SendPose(0, {std::numeric_limits<double>::infinity(), 0, 0}, Yaw(0), kEpoch, 1);
     rig.server.SendPose(1, {99, 0, 0}, {0, 0, 0, 1.5}, kEpoch, 1);
-    rig.server.SendPose(5, {99, 0, 0}, Yaw(0), kEpoch, 1);                 // unknown sensor
+    rig.server.SendPose(5, {99, 0, 0}, Yaw(0), kEpoch, 1);  // unknown sensor
     rig.server.SendPose(0, {99, 0, 0}, Yaw(0), kEpoch, 1, TestVrpnServer::kOtherSender);
     rig.server.SendMessage(TestVrpnServer::kTrackerSender, TestVrpnServer::kPosQuatType,
-                           std::vector<std::uint8_t>(40, 0x7F));          // short body
+                           std::vector<std::uint8_t>(40, 0x7F));  // short body
     rig.server.SendMessage(TestVrpnServer::kTrackerSender, TestVrpnServer::kPingType, {});
     EXPECT_FALSE(rig.Pump({0, 1}, 10ms, bad_seen));
   }
@@ -150,7 +154,8 @@ TEST(MocapProcess, DropsGarbageAndResynchronisesAfterABrokenStream) {
   // Raw garbage: an impossible length field breaks the framing; the bridge drops the
   // connection and comes back.
   rig.server.Send({0xFF, 0xFF, 0xFF, 0xFF, 'g', 'a', 'r', 'b', 'a', 'g', 'e', 0, 0, 0, 0, 0});
-  EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "malformed stream", 3s)) << ReadText(rig.dir / "mocap.log");
+  EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "malformed stream", 3s))
+      << ReadText(rig.dir / "mocap.log");
   ASSERT_TRUE(rig.server.Accept(5s));
   EXPECT_TRUE(rig.Pump({0, 1}, 3s, AllValid));
   EXPECT_TRUE(Running(rig.bridge));
@@ -165,10 +170,10 @@ TEST(MocapProcess, ServerRestartMarksBodiesStaleAndReconnects) {
   ASSERT_TRUE(rig.server.Accept(5s));
   ASSERT_TRUE(rig.Pump({0, 1}, 5s, AllValid));
   rig.server.Close();  // the tracker server goes away
-  ASSERT_TRUE(rig.Pump({}, 2s, [](const msg::PoseFrame& g) {
-    return !g.poses[0].valid && !g.poses[1].valid;
-  }));
-  EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "went away", 2s)) << ReadText(rig.dir / "mocap.log");
+  ASSERT_TRUE(rig.Pump(
+      {}, 2s, [](const msg::PoseFrame& g) { return !g.poses[0].valid && !g.poses[1].valid; }));
+  EXPECT_TRUE(WaitForText(rig.dir / "mocap.log", "went away", 2s))
+      << ReadText(rig.dir / "mocap.log");
   // Frames keep coming while the server is down.
   const int before = rig.frames;
   rig.Pump({}, 700ms, [](const msg::PoseFrame&) { return false; });
@@ -190,7 +195,8 @@ TEST(MocapProcess, BadConfigExitsWith2NamingFileFieldAndValue) {
   const auto r = testing::RunCommand(testing::Program("swarm-mocap") + " --config " +
                                      path.string() + " --domain 193");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(path.string() + ":4:17: frame.x_axis = q"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(path.string() + ":4:17: frame.x_axis = q"), std::string::npos)
+      << r.output;
   const auto missing = testing::RunCommand(testing::Program("swarm-mocap") + " --config " +
                                            (dir / "none.yaml").string() + " --domain 193");
   EXPECT_EQ(missing.exit_code, 2) << missing.output;
@@ -216,7 +222,8 @@ TEST(MocapProcess, UnreachableServerKeepsPublishingInvalidFrames) {
   bool any_valid = false;
   const auto deadline = Clock::now() + 30s;
   while (frames <= 50 && Clock::now() < deadline) {
-    for (const auto& f : reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
+    for (const auto& f :
+         reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
       ++frames;
       for (const auto& p : f.poses) any_valid = any_valid || p.valid;
     }
@@ -260,7 +267,8 @@ TEST(MocapProcess, SeveralTrackersOnSeveralServers) {
     a.SendPose(0, {1.0, 0.1, 0.0}, Yaw(0.1), kEpoch, usec, TestVrpnServer::kTrackerSender);
     a.SendPose(0, {2.0, 0.2, 0.0}, Yaw(0.2), kEpoch, usec, TestVrpnServer::kOtherSender);
     b.SendPose(0, {3.0, 0.3, 0.0}, Yaw(0.3), kEpoch, usec, TestVrpnServer::kTrackerSender);
-    for (const auto& f : reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
+    for (const auto& f :
+         reader.take_as([](const swarm_msg_PoseFrame& w) { return msg::FromWire(w); })) {
       if (f.poses.size() == 3 && f.poses[0].valid && f.poses[1].valid && f.poses[2].valid) seen = f;
     }
     std::this_thread::sleep_for(10ms);

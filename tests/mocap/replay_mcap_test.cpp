@@ -6,9 +6,9 @@
 
 #include <fstream>
 
-#include "support/run_log.hpp"
 #include "mocap_test.hpp"
 #include "support/files.hpp"
+#include "support/run_log.hpp"
 #include "swarm/mocap/replay.hpp"
 #include "swarm/runlog/run_file.hpp"
 #include "swarm/scenario/load.hpp"

@@ -14,8 +14,9 @@ namespace {
 const std::string kHeader =
     "t,tick,x_1,y_1,theta_1,v_1,omega_1,x_7,y_7,theta_7,v_7,omega_7,"
     "det_m,log_det_m,lambda2,beta,min_pair_distance\n";
-const std::string kRow0 = "0,0,-1,-0.80000000000000004,0.59999999999999998,0.5,0.1,1,2,3,0,0,"
-                          "0.5,-0.69314718055994529,0.2,1,1.5\n";
+const std::string kRow0 =
+    "0,0,-1,-0.80000000000000004,0.59999999999999998,0.5,0.1,1,2,3,0,0,"
+    "0.5,-0.69314718055994529,0.2,1,1.5\n";
 const std::string kRow1 = "0.01,1,-0.995,-0.797,0.601,0.5,0.1,1,2,3,0,0,0,-inf,nan,1,1.5\n";
 
 /// The message of the ReplayLogError `text` throws ("" if none).
@@ -97,8 +98,7 @@ TEST(ReplayLog, BadRowsNameLineAndColumn) {
   EXPECT_EQ(ErrorOf(kHeader), "run/log.csv: no rows after the header: nothing to replay");
   std::string r = kRow1;
   r.replace(r.find("-0.797"), 6, "abc");
-  EXPECT_EQ(ErrorOf(kHeader + kRow0 + r),
-            "run/log.csv:3: column y_1 = 'abc': not a number");
+  EXPECT_EQ(ErrorOf(kHeader + kRow0 + r), "run/log.csv:3: column y_1 = 'abc': not a number");
   r = kRow1;
   r.replace(r.find("-0.797"), 6, "");
   EXPECT_EQ(ErrorOf(kHeader + kRow0 + r), "run/log.csv:3: column y_1 = '': not a number");
@@ -157,10 +157,14 @@ TEST(PlayReplay, PublishesEveryRowAtRecordedTimeOverSpeed) {
   std::vector<std::uint64_t> ticks;
   std::vector<double> at;
   const auto start = std::chrono::steady_clock::now();
-  const std::size_t n = PlayReplay(log, 2.0, [&](const msg::PoseFrame& f) {
-    ticks.push_back(f.tick);
-    at.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }, [] { return false; });
+  const std::size_t n = PlayReplay(
+      log, 2.0,
+      [&](const msg::PoseFrame& f) {
+        ticks.push_back(f.tick);
+        at.push_back(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      },
+      [] { return false; });
   EXPECT_EQ(n, 21u);
   ASSERT_EQ(ticks.size(), 21u);
   for (std::size_t k = 0; k < ticks.size(); ++k) {
@@ -170,11 +174,13 @@ TEST(PlayReplay, PublishesEveryRowAtRecordedTimeOverSpeed) {
 
   // A stop ends it early.
   int published = 0;
-  EXPECT_LT(PlayReplay(log, 1.0, [&](const msg::PoseFrame&) { ++published; },
-                       [&] { return published >= 3; }),
-            21u);
+  EXPECT_LT(
+      PlayReplay(
+          log, 1.0, [&](const msg::PoseFrame&) { ++published; }, [&] { return published >= 3; }),
+      21u);
   EXPECT_EQ(published, 3);
-  EXPECT_THROW(PlayReplay(log, 0.0, [](const msg::PoseFrame&) {}, [] { return false; }),
+  EXPECT_THROW(PlayReplay(
+                   log, 0.0, [](const msg::PoseFrame&) {}, [] { return false; }),
                std::invalid_argument);
 }
 

@@ -41,8 +41,8 @@ TEST(SwarmReport, QuickSimWritesFiguresAndClaimsTable) {
   const fs::path out =
       fs::temp_directory_path() / ("swarm_report_test_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const auto r = RunCommand(Program("swarm") + " report --quick --runner sim --jobs 2 --out " +
-                            out.string());
+  const auto r =
+      RunCommand(Program("swarm") + " report --quick --runner sim --jobs 2 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   std::vector<std::string> pngs = {"fig2_motivating.png", "fig4_experiment1.png",
@@ -70,7 +70,8 @@ TEST(SwarmReport, QuickSimWritesFiguresAndClaimsTable) {
 
   const std::string page = ReadText(out / "README.md");
   ASSERT_FALSE(page.empty());
-  for (const std::string& png : pngs) EXPECT_NE(page.find("](" + png + ")"), std::string::npos) << png;
+  for (const std::string& png : pngs)
+    EXPECT_NE(page.find("](" + png + ")"), std::string::npos) << png;
   for (const std::string& name : kShipped) {
     EXPECT_NE(page.find(name + ".yaml"), std::string::npos) << "scenario file " << name;
   }

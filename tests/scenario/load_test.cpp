@@ -226,8 +226,8 @@ TEST(LoadScenario, BadSaturationAndGuardValues) {
 }
 
 TEST(LoadScenario, RateChangesDefaultStepAndAcceptsDividingSteps) {
-  Scenario s = LoadScenarioText(
-      With("rate: 100\nintegration_step: 0.001\n", "rate: 50\n"), kSource);
+  Scenario s =
+      LoadScenarioText(With("rate: 100\nintegration_step: 0.001\n", "rate: 50\n"), kSource);
   EXPECT_DOUBLE_EQ(s.tick_rate_hz, 50.0);
   EXPECT_DOUBLE_EQ(s.integration_step_s, 0.02);
   s = LoadScenarioText(With("integration_step: 0.001", "integration_step: 0.0025"), kSource);
@@ -321,16 +321,16 @@ TEST(LoadScenario, MissingRequiredFields) {
   EXPECT_SCENARIO_ERROR(With("  kp: 2.0\n", ""), "parameters.kp", "", 5);
   EXPECT_SCENARIO_ERROR(With("    start: [1.2, 0.0, 1.5708]\n", ""), "robots[1].start", "", 28);
   EXPECT_SCENARIO_ERROR(With("  - id: 7\n    start", "  - start"), "robots[2].id", "", 31);
-  EXPECT_SCENARIO_ERROR(With("{v: 0.3, omega: 0.25}", "{v: 0.3}"), "robots[1].motion.omega",
-                        "", 30);
+  EXPECT_SCENARIO_ERROR(With("{v: 0.3, omega: 0.25}", "{v: 0.3}"), "robots[1].motion.omega", "",
+                        30);
   const std::string no_robots = kFixture.substr(0, kFixture.find("robots:"));
   EXPECT_SCENARIO_ERROR(no_robots, "robots", "", 1);
 }
 
 TEST(LoadScenario, UnicycleGainsAreOptionalForSingleIntegrators) {
-  const std::string yaml = With("  ktheta: 5.0\n  kp: 2.0\n", "",
-                                With("model: unicycle", "model: single_integrator",
-                                     With("omega: 0.25", "omega: 0")));
+  const std::string yaml =
+      With("  ktheta: 5.0\n  kp: 2.0\n", "",
+           With("model: unicycle", "model: single_integrator", With("omega: 0.25", "omega: 0")));
   const Scenario s = LoadScenarioText(yaml, kSource);
   EXPECT_EQ(s.model, RobotModel::kSingleIntegrator);
   EXPECT_EQ(s.unicycle.ktheta, UnicycleGains{}.ktheta);
@@ -367,8 +367,7 @@ TEST(LoadScenario, WrongTypes) {
                         "robots[0].start[1]", "null", 26);
   EXPECT_SCENARIO_ERROR(With("  kc: 1.0", "  kc: 1e999"), "parameters.kc", "1e999", 5);
   EXPECT_SCENARIO_ERROR(With("duration: 60", "duration: 60s"), "duration", "60s", 23);
-  EXPECT_SCENARIO_ERROR(With("start: [0.0, 0.0, 0.0]", "start: 0.0"), "robots[0].start", "0.0",
-                        26);
+  EXPECT_SCENARIO_ERROR(With("start: [0.0, 0.0, 0.0]", "start: 0.0"), "robots[0].start", "0.0", 26);
   EXPECT_SCENARIO_ERROR(With("start: [0.0, 0.0, 0.0]", "start: [0.0, 0.0]"), "robots[0].start",
                         "[0.0, 0.0]", 26);
   EXPECT_SCENARIO_ERROR(With("start: [0.0, 0.0, 0.0]", "start: [0.0, x, 0.0]"),
@@ -383,8 +382,8 @@ TEST(LoadScenario, WrongTypes) {
                         "limits", "none", 16);
   EXPECT_SCENARIO_ERROR(With("name: experiment2", "name: [a, b]"), "name", "[a, b]", 1);
   EXPECT_SCENARIO_ERROR(With("model: unicycle", "model: bicycle"), "model", "bicycle", 2);
-  EXPECT_SCENARIO_ERROR(With("controller: bounded", "controller: lambda2"), "controller",
-                        "lambda2", 3);
+  EXPECT_SCENARIO_ERROR(With("controller: bounded", "controller: lambda2"), "controller", "lambda2",
+                        3);
 }
 
 TEST(LoadScenario, RobotIdsMustBeNonNegativeIntegers) {
@@ -450,8 +449,7 @@ TEST(LoadScenario, NonPositiveRateDurationAndLimits) {
   EXPECT_SCENARIO_ERROR(With("duration: 60", "duration: -1"), "duration", "-1", 23);
   EXPECT_SCENARIO_ERROR(With("duration: 60", "duration: 0.001"), "duration", "0.001", 23);
   EXPECT_SCENARIO_ERROR(With("  v_max: 0.5", "  v_max: 0"), "limits.v_max", "0", 17);
-  EXPECT_SCENARIO_ERROR(With("  omega_max: 4.0", "  omega_max: -4"), "limits.omega_max", "-4",
-                        18);
+  EXPECT_SCENARIO_ERROR(With("  omega_max: 4.0", "  omega_max: -4"), "limits.omega_max", "-4", 18);
   EXPECT_SCENARIO_ERROR(With("  dead_zone_v: 0.01", "  dead_zone_v: -0.01"), "limits.dead_zone_v",
                         "-0.01", 19);
   EXPECT_SCENARIO_ERROR(With("  dead_zone_omega: 0.05", "  dead_zone_omega: -1"),
@@ -465,8 +463,8 @@ TEST(LoadScenario, IntegrationStepMustDivideTheTickPeriod) {
                         "integration_step", "0.003", 22);
   EXPECT_SCENARIO_ERROR(With("integration_step: 0.001", "integration_step: 0.02"),
                         "integration_step", "0.02", 22);
-  EXPECT_SCENARIO_ERROR(With("integration_step: 0.001", "integration_step: 0"),
-                        "integration_step", "0", 22);
+  EXPECT_SCENARIO_ERROR(With("integration_step: 0.001", "integration_step: 0"), "integration_step",
+                        "0", 22);
   EXPECT_SCENARIO_ERROR(With("integration_step: 0.001", "integration_step: 0.0010001"),
                         "integration_step", "0.0010001", 22);
 }
@@ -481,16 +479,15 @@ TEST(LoadScenario, DuplicateRobotIds) {
 TEST(LoadScenario, FewerThanTwoRobots) {
   const std::string one = kFixture.substr(0, kFixture.find("  - id: 4"));
   EXPECT_SCENARIO_ERROR(one, "robots", "1 robot(s)", 25);
-  EXPECT_SCENARIO_ERROR(one.substr(0, one.find("  - id: 1")) + "  []\n", "robots", "0 robot(s)",
-                        0);
-  EXPECT_SCENARIO_ERROR(one.substr(0, one.find("robots:")) + "robots: {a: 1}\n", "robots",
-                        "{a: 1}", 24);
+  EXPECT_SCENARIO_ERROR(one.substr(0, one.find("  - id: 1")) + "  []\n", "robots", "0 robot(s)", 0);
+  EXPECT_SCENARIO_ERROR(one.substr(0, one.find("robots:")) + "robots: {a: 1}\n", "robots", "{a: 1}",
+                        24);
 }
 
 TEST(LoadScenario, GoalAndMotionAreExclusive) {
-  EXPECT_SCENARIO_ERROR(
-      With("    motion: {v: 0.3, omega: 0.25}", "    goal: [2, 2]\n    motion: {v: 0.3, omega: 0.25}"),
-      "robots[1].motion", "{v: 0.3, omega: 0.25}", 31);
+  EXPECT_SCENARIO_ERROR(With("    motion: {v: 0.3, omega: 0.25}",
+                             "    goal: [2, 2]\n    motion: {v: 0.3, omega: 0.25}"),
+                        "robots[1].motion", "{v: 0.3, omega: 0.25}", 31);
 }
 
 TEST(LoadScenario, ScriptedSingleIntegratorMustHaveZeroOmega) {
@@ -519,8 +516,7 @@ TEST(LoadScenario, DisconnectedStartIsAnError) {
 
 TEST(LoadScenario, StartWithDAtOrBelowAlphaIsAnError) {
   // Three robots give D <= 3^2 = 9, so alpha = 50 can never be met.
-  const std::string yaml =
-      With("  alpha: 0.0\n  alpha_bar: 1.0", "  alpha: 50\n  alpha_bar: 100");
+  const std::string yaml = With("  alpha: 0.0\n  alpha_bar: 1.0", "  alpha: 50\n  alpha_bar: 100");
   const ScenarioError e = Catch(yaml);
   EXPECT_EQ(e.field(), "robots[*].start");
   EXPECT_EQ(e.value().rfind("D = ", 0), 0u) << e.value();
@@ -538,9 +534,10 @@ TEST(LoadScenario, DurationAndTickCountAreBounded) {
   EXPECT_SCENARIO_ERROR(With("duration: 60", "duration: 86401"), "duration", "86401", 23);
   EXPECT_SCENARIO_ERROR(With("duration: 60", "duration: 1e12"), "duration", "1e12", 23);
   // A day at 1 kHz is 8.64e7 ticks: over the run's tick budget.
-  EXPECT_SCENARIO_ERROR(With("rate: 100", "rate: 1000", With("duration: 60", "duration: 86400",
-                                                            With("integration_step: 0.001", ""))),
-                        "duration", "86400", 23);
+  EXPECT_SCENARIO_ERROR(
+      With("rate: 100", "rate: 1000",
+           With("duration: 60", "duration: 86400", With("integration_step: 0.001", ""))),
+      "duration", "86400", 23);
 }
 
 TEST(LoadScenario, RobotCountIsBounded) {

@@ -8,10 +8,10 @@
 #include <optional>
 
 #include "swarm/dds/waitset.hpp"
+#include "swarm/msg/messages.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/exit_codes.hpp"
 #include "swarm/runtime/topics.hpp"
-#include "swarm/msg/messages.hpp"
 #include "swarm/view/foxglove_server.hpp"
 #include "swarm/view/messages.hpp"
 #include "swarm/view/model.hpp"

@@ -55,9 +55,9 @@ struct EdgeFactor {
 /// of every edge in transition, and lambda2 where asked for.
 struct GraphAnalysis {
   bool connected = false;
-  double log_det_m = 0.0;          ///< log D; -infinity when disconnected.
-  std::vector<EdgeFactor> edges;   ///< Sorted by (i, j); empty when disconnected.
-  std::optional<double> lambda2;   ///< Only from the overloads that take a Lambda2WarmStart.
+  double log_det_m = 0.0;         ///< log D; -infinity when disconnected.
+  std::vector<EdgeFactor> edges;  ///< Sorted by (i, j); empty when disconnected.
+  std::optional<double> lambda2;  ///< Only from the overloads that take a Lambda2WarmStart.
 };
 
 /// Robot count from which AnalyzeGraph takes the sparse path. Below it the dense path runs,

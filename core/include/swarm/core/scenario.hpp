@@ -41,8 +41,8 @@ struct Scenario {
   UnicycleGains unicycle;
   ActuatorLimits limits;
   SaturationMode saturation = SaturationMode::kPerRobot;  ///< How commands meet the limits.
-  GuardParams guard;                                       ///< Off unless enabled.
-  double tick_rate_hz = 100.0;       ///< Control (and pose) rate.
+  GuardParams guard;                                      ///< Off unless enabled.
+  double tick_rate_hz = 100.0;                            ///< Control (and pose) rate.
   double integration_step_s = 0.01;  ///< World integration step; divides the tick period.
   double duration_s = 10.0;
 

@@ -11,7 +11,6 @@
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/runtime/bus.hpp"
-#include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/signals.hpp"
 
 namespace swarm::view {
