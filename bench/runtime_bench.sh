@@ -109,26 +109,10 @@ now_s() { date +%s.%N; }
 
 # ---- scenarios -----------------------------------------------------------------------------
 # N single integrators on a square grid, 0.9 m apart (connected: rho2 = 2.3 m, and > r apart),
-# goals: the same grid 1.2x larger and turned by 0.3 rad about its centre. Experiment 4's gains.
+# goals: the same grid 1.2x larger and turned by 0.3 rad about its centroid. Experiment 4's
+# gains. `swarm scenario` writes it: anyone can make the same file.
 gen_scenario() {  # gen_scenario N DURATION FILE
-  local n=$1 dur=$2 file=$3
-  awk -v n="$n" -v dur="$dur" 'BEGIN {
-    cols = int(sqrt(n)); if (cols * cols < n) cols++;
-    print "name: bench_grid_" n;
-    print "model: single_integrator";
-    print "controller: bounded";
-    print "parameters: {kc: 1.0, kf: 1.0, ka: 0.1, alpha: 0.0, alpha_bar: 1.0, rho1: 0.7, rho2: 2.3, R: 0.7, r: 0.4}";
-    print "limits: {v_max: 0.5}";
-    print "rate: 100";
-    print "duration: " dur;
-    print "robots:";
-    c = (cols - 1) * 0.9 / 2; th = 0.3;
-    for (i = 0; i < n; i++) {
-      x = (i % cols) * 0.9 - c; y = int(i / cols) * 0.9 - c;
-      gx = 1.2 * (cos(th) * x - sin(th) * y); gy = 1.2 * (sin(th) * x + cos(th) * y);
-      printf "  - {id: %d, start: [%.3f, %.3f, 0.0], goal: [%.3f, %.3f]}\n", i + 1, x, y, gx, gy;
-    }
-  }' >"$file"
+  "$BIN/swarm" scenario grid "$1" --spacing 0.9 --goals scaled --duration "$2" -o "$3"
 }
 
 # ---- statistics ----------------------------------------------------------------------------

@@ -31,6 +31,10 @@ CommandMain AddReportCommand(CLI::App& app);
 /// `swarm deploy DEPLOYMENT --emit DIR`: per-host files of a deployment across hosts.
 CommandMain AddDeployCommand(CLI::App& app);
 
+/// `swarm scenario grid|random N -o FILE [...]`: a generated scenario file (many robots,
+/// connected at the start).
+CommandMain AddScenarioCommand(CLI::App& app);
+
 /// `swarm view [--domain D] [--port P] [--bind ADDR]`: swarm-view, the run live in a browser
 /// and in Foxglove.
 CommandMain AddViewCommand(CLI::App& app);

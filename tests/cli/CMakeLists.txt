@@ -10,3 +10,8 @@ swarm_add_gtest(cli_programs_test
   LABELS quick)
 add_dependencies(cli_programs_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder
                  swarm-view)
+swarm_add_gtest(cli_swarm_scenario_test
+  SOURCES swarm_scenario_test.cpp
+  LIBS swarm::scenario
+  LABELS quick)
+add_dependencies(cli_swarm_scenario_test swarm)
