@@ -62,6 +62,9 @@ def main():
     p.add_argument("benchmarks", nargs="+")
     p.add_argument("--fit-from", type=int, default=1024)
     p.add_argument("--fit-to", type=int, default=10**9)
+    p.add_argument("--fit-on", choices=("real", "cpu"), default="real",
+                   help="time the exponent is fitted to: wall (real) or CPU; on a loaded,\n"
+                        "shared machine the CPU time is the cost, the wall time adds the wait")
     args = p.parse_args()
     table = medians(args.json)
     sizes = sorted({n for (name, n) in table if name in args.benchmarks})
@@ -75,11 +78,12 @@ def main():
         print(f"| {n} | " + " | ".join(cells) + " |")
     fits = []
     for b in args.benchmarks:
-        pts = [(n, table[(b, n)][0]) for n in sizes
+        column = 0 if args.fit_on == "real" else 1
+        pts = [(n, table[(b, n)][column]) for n in sizes
                if (b, n) in table and args.fit_from <= n <= args.fit_to]
         e = exponent(pts)
         fits.append(f"**{e:.2f}**" if e is not None else "—")
-    print(f"| exponent (N = {args.fit_from}…) | " + " | ".join(fits) + " |")
+    print(f"| exponent of the {'wall' if args.fit_on == 'real' else 'CPU'} time (N = {args.fit_from}…) | " + " | ".join(fits) + " |")
     return 0
 
 

@@ -323,7 +323,9 @@ void CheckStartConnectivity(const Reader& reader, const Scenario& s, const Nodes
   std::vector<Pose2> starts;
   starts.reserve(s.robots.size());
   for (const RobotSpec& robot : s.robots) starts.push_back(robot.start);
-  const double log_d = LogDetM(Laplacian(PositionsOf(starts), s.controller.bump));
+  // AnalyzeGraph: the sparse factor from kSparseGraphMinRobots robots on (kMaxRobots in well
+  // under a second; the dense N x N Laplacian took 35 s and 1.6 GB at 10 000).
+  const double log_d = AnalyzeGraph(PositionsOf(starts), s.controller.bump).log_det_m;
   const double log_alpha = std::log(s.controller.connectivity.alpha);  // -inf for alpha = 0
   if (log_d > log_alpha) return;
   const bool disconnected = !(log_d > -std::numeric_limits<double>::infinity());
