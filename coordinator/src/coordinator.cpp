@@ -79,6 +79,7 @@ bool Coordinator::CheckRivals() {
                  r.identity.empty() ? "identity unknown" : r.identity, r.strength,
                  options_.strength);
   }
+  spdlog::info("rival check done: no other coordinator with strength {}", options_.strength);
   rivals_.reset();
   return true;
 }

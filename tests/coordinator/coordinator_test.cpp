@@ -304,6 +304,9 @@ TEST(CoordinatorTest, SecondCoordinatorOfTheSameStrengthRefusesToRun) {
   const auto first_log = dir / "first.log";
   Child first = Coordinator("first", {"--scenario", file.string(), "--domain", "137"}, first_log);
   ASSERT_TRUE(peer.connectivity.wait_for_publications(1, 10s)) << ReadText(first_log);
+  // The first is past its own rival window: else, on a loaded machine, the two can see each
+  // other inside both windows and the first refuses instead.
+  ASSERT_TRUE(WaitForText(first_log, "rival check done", 20s)) << ReadText(first_log);
   const auto second_log = dir / "second.log";
   Child second =
       Coordinator("second", {"--scenario", file.string(), "--domain", "137"}, second_log);
