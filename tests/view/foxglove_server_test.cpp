@@ -41,15 +41,20 @@ class Raw {
   void Send(const std::string& s) {
     ASSERT_EQ(::send(fd_, s.data(), s.size(), MSG_NOSIGNAL), static_cast<ssize_t>(s.size()));
   }
-  /// Reads until `end` is seen (or the peer closes / 30 s pass); returns what arrived.
+  /// Reads until `end` is seen (or the peer closes / 30 s pass); returns what arrived up to and
+  /// including `end` (all of it if `end` never came). Bytes after `end` that one recv brought
+  /// (e.g. the first frames behind the handshake's head) stay for the next call.
   std::string ReadUntil(const std::string& end) {
-    std::string got;
     char buf[4096];
-    while (got.find(end) == std::string::npos) {
+    while (pending_.find(end) == std::string::npos) {
       const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
       if (n <= 0) break;
-      got.append(buf, static_cast<std::size_t>(n));
+      pending_.append(buf, static_cast<std::size_t>(n));
     }
+    const std::size_t at = pending_.find(end);
+    const std::size_t take = at == std::string::npos ? pending_.size() : at + end.size();
+    std::string got = pending_.substr(0, take);
+    pending_.erase(0, take);
     return got;
   }
   /// The HTTP upgrade request, offering `protocol` if not empty; returns the response head.
@@ -71,6 +76,7 @@ class Raw {
 
  private:
   int fd_;
+  std::string pending_;  // received, not yet returned by ReadUntil
 };
 
 fs::path WebDir(const fs::path& dir) {
