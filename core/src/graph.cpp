@@ -5,8 +5,11 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "pivots.hpp"
+#include "swarm/core/neighbour_grid.hpp"
 
 namespace swarm {
 namespace {
@@ -245,13 +248,40 @@ Eigen::Vector2d LogDetGradient(int k, const Positions& positions, const BumpPara
 }
 
 double MinPairDistance(const Positions& positions) {
+  const Eigen::Index n = positions.cols();
   double best = kInf;
-  for (Eigen::Index i = 0; i < positions.cols(); ++i) {
-    for (Eigen::Index j = i + 1; j < positions.cols(); ++j) {
-      best = std::min(best, (positions.col(i) - positions.col(j)).norm());
+  if (n < kSparseGraphMinRobots || !positions.allFinite()) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        best = std::min(best, (positions.col(i) - positions.col(j)).norm());
+      }
     }
+    return best;
   }
-  return best;
+  // The closest pair is closer than any cell that holds a pair, and every pair closer than the
+  // cell is among the grid's. N robots in a w x h box have a pair closer than about
+  // sqrt(w h / N) (or max(w, h) / N on a line), so the first or second cell usually holds one.
+  const Eigen::Vector2d span = positions.rowwise().maxCoeff() - positions.rowwise().minCoeff();
+  const double count = static_cast<double>(n);
+  double cell = std::max({std::sqrt(span.x() * span.y() / count), span.maxCoeff() / count,
+                          std::numeric_limits<double>::min()});
+  for (;; cell *= 4.0) {
+    const std::vector<std::pair<int, int>> pairs = NeighbourGrid(positions, cell).PairsWithin(cell);
+    for (const auto& [i, j] : pairs)
+      best = std::min(best, (positions.col(i) - positions.col(j)).norm());
+    if (!pairs.empty()) return best;
+  }
+}
+
+double LogDetMOf(const Positions& positions, const BumpParams& bump) {
+  if (positions.cols() < kSparseGraphMinRobots) return LogDetM(Laplacian(positions, bump));
+  return LogDetMSparse(positions, bump);
+}
+
+double Lambda2Of(const Positions& positions, const BumpParams& bump, Lambda2WarmStart& state) {
+  if (positions.cols() < 2) return 0.0;
+  if (positions.cols() < kSparseGraphMinRobots) return Lambda2(Laplacian(positions, bump));
+  return Lambda2Sparse(positions, bump, &state);
 }
 
 }  // namespace swarm

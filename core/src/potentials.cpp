@@ -6,6 +6,9 @@
 #include <limits>
 #include <vector>
 
+#include "swarm/core/graph.hpp"
+#include "swarm/core/neighbour_grid.hpp"
+
 namespace swarm {
 namespace {
 
@@ -81,11 +84,20 @@ double PairAvoidanceDerivative(double distance_m, const AvoidanceParams& params)
 }
 
 double AvoidancePotential(const Positions& positions, const AvoidanceParams& params) {
+  const Eigen::Index n = positions.cols();
   double total = 0.0;
-  for (Eigen::Index i = 0; i < positions.cols(); ++i) {
-    for (Eigen::Index j = i + 1; j < positions.cols(); ++j) {
-      total += PairAvoidancePotential((positions.col(i) - positions.col(j)).norm(), params);
+  if (n < kSparseGraphMinRobots || !positions.allFinite() || !(params.R_m > 0.0)) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index j = i + 1; j < n; ++j) {
+        total += PairAvoidancePotential((positions.col(i) - positions.col(j)).norm(), params);
+      }
     }
+    return total;
+  }
+  // A pair at R or farther adds exactly +0 to a sum of non-negative terms, so the pairs closer
+  // than R, in the same (i, j) order, give the all-pairs sum bit for bit.
+  for (const auto& [i, j] : NeighbourGrid(positions, params.R_m).PairsWithin(params.R_m)) {
+    total += PairAvoidancePotential((positions.col(i) - positions.col(j)).norm(), params);
   }
   return total;
 }

@@ -293,6 +293,11 @@ double Lambda2FromFactor(const ReducedFactor& f, Lambda2WarmStart& state) {
   return 1.0 / top.value;
 }
 
+// log D from the reduced factor of a connected graph of n robots: log N + sum of log d_r.
+double LogDetFromFactor(const ReducedFactor& f, Eigen::Index n) {
+  return std::log(static_cast<double>(n)) + f.ldlt.vectorD().array().log().sum();
+}
+
 }  // namespace
 
 Eigen::SparseMatrix<double> SparseLaplacian(const Positions& positions, const BumpParams& bump) {
@@ -321,6 +326,14 @@ double Lambda2Sparse(const Positions& positions, const BumpParams& bump,
   return Lambda2FromFactor(factor, lambda2 != nullptr ? *lambda2 : cold);
 }
 
+double LogDetMSparse(const Positions& positions, const BumpParams& bump) {
+  if (positions.cols() < 2) return 0.0;
+  ReducedFactor factor;
+  Factor(FindPairs(positions, bump), ChooseGround(positions), factor);
+  return factor.regular ? LogDetFromFactor(factor, positions.cols())
+                        : -std::numeric_limits<double>::infinity();
+}
+
 GraphAnalysis AnalyzeGraphSparse(const Positions& positions, const BumpParams& bump,
                                  Lambda2WarmStart* lambda2) {
   const Eigen::Index n = positions.cols();
@@ -339,7 +352,7 @@ GraphAnalysis AnalyzeGraphSparse(const Positions& positions, const BumpParams& b
     return out;
   }
   out.connected = true;
-  out.log_det_m = std::log(static_cast<double>(n)) + factor.ldlt.vectorD().array().log().sum();
+  out.log_det_m = LogDetFromFactor(factor, n);
 
   const SparseMatrix& l = factor.ldlt.matrixL().nestedExpression();
   const SelectedInverse z = SelectedInversion(l, factor.ldlt.vectorD());

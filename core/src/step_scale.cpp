@@ -22,7 +22,7 @@ void Fit(double value, double limit, double& s) {
 double Scaled(double value, double factor) { return std::isfinite(value) ? factor * value : value; }
 
 double LogDetOf(const std::vector<Pose2>& poses, const BumpParams& bump) {
-  return LogDetM(Laplacian(PositionsOf(poses), bump));
+  return LogDetMOf(PositionsOf(poses), bump);
 }
 
 }  // namespace
@@ -80,7 +80,7 @@ double SwarmPotential(const Scenario& scenario, const std::vector<Pose2>& poses)
   const Positions x = PositionsOf(poses);
   double v = 0.0;
   if (p.gains.kc != 0.0) {
-    const double log_det = LogDetM(Laplacian(x, p.bump));
+    const double log_det = LogDetMOf(x, p.bump);
     v += p.gains.kc * (p.law == ConnectivityLaw::kBounded
                            ? ConnectivityPotential(log_det, p.connectivity)
                            : -log_det);
@@ -105,9 +105,10 @@ StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& p
   StepScale out;
   if (!NeedsStepScale(scenario)) return out;
   const Positions x = PositionsOf(poses);
+  const LocalIndex index = BuildLocalIndex(x, scenario.controller, terms);
   std::vector<Command> raw(poses.size());
   for (std::size_t k = 0; k < poses.size(); ++k) {
-    raw[k] = RobotCommand(scenario, static_cast<int>(k), poses, x, terms);
+    raw[k] = RobotCommand(scenario, static_cast<int>(k), poses, x, terms, index);
   }
   if (scenario.saturation == SaturationMode::kCommon) {
     out.saturation = CommonSaturation(scenario, raw);

@@ -113,7 +113,7 @@ sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
     record.applied.push_back(ApplyActuatorLimits(raw, scenario_.model, scenario_.limits));
   }
 
-  const sim::Diagnostics diag = sim::Diagnose(x, scenario_.controller.bump);
+  const sim::Diagnostics diag = sim::Diagnose(x, scenario_.controller.bump, lambda2_state_);
   record.log_det_m = terms.log_det_m;
   record.beta = terms.beta;
   record.lambda2 = diag.lambda2;

@@ -95,6 +95,7 @@ class RowAssembler {
   /// Per robot: latest command with tick <= row, and its tick.
   std::vector<std::optional<std::pair<std::uint64_t, Command>>> last_used_;
   std::optional<std::uint64_t> last_row_;
+  Lambda2WarmStart lambda2_state_;  ///< The diagnostics' lambda2, from one row to the next.
   std::int64_t late_commands_ = 0;
   std::int64_t missing_connectivity_ = 0;
   std::int64_t late_frames_ = 0;

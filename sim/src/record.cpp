@@ -4,6 +4,7 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
+#include <cassert>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 
 #include "swarm/core/graph.hpp"
+#include "swarm/core/neighbour_grid.hpp"
 
 namespace swarm::sim {
 namespace {
@@ -50,9 +52,10 @@ bool AtLimit(const Command& c, RobotModel model, const ActuatorLimits& limits) {
 
 }  // namespace
 
-Diagnostics Diagnose(const Positions& positions, const BumpParams& bump) {
-  const Eigen::MatrixXd l = Laplacian(positions, bump);
-  return {LogDetM(l), Lambda2(l), MinPairDistance(positions)};
+Diagnostics Diagnose(const Positions& positions, const BumpParams& bump,
+                     Lambda2WarmStart& lambda2_state) {
+  return {LogDetMOf(positions, bump), Lambda2Of(positions, bump, lambda2_state),
+          MinPairDistance(positions)};
 }
 
 std::pair<double, double> LoggedVelocity(const Command& command, RobotModel model) {
@@ -102,10 +105,10 @@ void SummaryBuilder::Add(const TickRecord& record) {
   const Positions x = PositionsOf(record.poses);
   const BumpParams& bump = scenario_->controller.bump;
   if (first_) {
-    for (int i = 0; i < x.cols(); ++i) {
-      for (int j = i + 1; j < x.cols(); ++j) {
-        if (EdgeWeight((x.col(i) - x.col(j)).norm(), bump) > 0.0) start_edges_.emplace_back(i, j);
-      }
+    // Only pairs closer than rho2 have a weight; the grid gives them sorted by (i, j).
+    assert(x.allFinite() && "the first tick's poses are the validated starts");
+    for (const auto& [i, j] : NeighbourGrid(x, bump.rho2_m).PairsWithin(bump.rho2_m)) {
+      if (EdgeWeight((x.col(i) - x.col(j)).norm(), bump) > 0.0) start_edges_.emplace_back(i, j);
     }
     broken_.assign(start_edges_.size(), false);
     s_.edges_at_start = static_cast<int>(start_edges_.size());
@@ -192,27 +195,30 @@ Summary SummaryBuilder::Finish() const {
   if (goals.size() == last_poses_.size()) {
     const double n = static_cast<double>(goals.size());
     s.centroid_error_m = (mean_pos / n - mean_goal / n).norm();
-    double worst = 0.0;
-    for (const Pose2& p : last_poses_) {
-      worst = std::max(worst, DistanceToConvexHull({p.x_m, p.y_m}, goals));
-    }
-    s.goal_hull_distance_m = worst;
+    std::vector<Eigen::Vector2d> final_positions;
+    final_positions.reserve(last_poses_.size());
+    for (const Pose2& p : last_poses_) final_positions.emplace_back(p.x_m, p.y_m);
+    s.goal_hull_distance_m = MaxDistanceToConvexHull(final_positions, goals);
   }
   return s;
 }
 
-double DistanceToConvexHull(const Eigen::Vector2d& point,
-                            const std::vector<Eigen::Vector2d>& hull_points) {
+double MaxDistanceToConvexHull(const std::vector<Eigen::Vector2d>& points,
+                               const std::vector<Eigen::Vector2d>& hull_points) {
   namespace bg = boost::geometry;
   using BgPoint = bg::model::d2::point_xy<double>;
   bg::model::multi_point<BgPoint> cloud;
   for (const Eigen::Vector2d& q : hull_points) cloud.emplace_back(q.x(), q.y());
   bg::model::polygon<BgPoint> hull;
-  bg::convex_hull(cloud, hull);
-  const BgPoint p(point.x(), point.y());
-  if (bg::covered_by(p, hull)) return 0.0;
-  // Degenerate hulls (a point, a segment) have no area; measure to the points' outline instead.
-  return bg::distance(p, hull.outer());
+  bg::convex_hull(cloud, hull);  // once: O(H log H), then O(hull vertices) per point
+  double worst = 0.0;
+  for (const Eigen::Vector2d& point : points) {
+    const BgPoint p(point.x(), point.y());
+    if (bg::covered_by(p, hull)) continue;
+    // Degenerate hulls (a point, a segment) have no area; measure to the points' outline instead.
+    worst = std::max(worst, bg::distance(p, hull.outer()));
+  }
+  return worst;
 }
 
 std::string SummaryJson(const Summary& s, const Scenario& scenario) {

@@ -8,26 +8,30 @@ Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progr
   const std::int64_t total = scenario.TickCount();
   const int n = static_cast<int>(scenario.robots.size());
   std::vector<Command> commands(scenario.robots.size());
+  Lambda2WarmStart lambda2_state;
 
   for (std::int64_t k = 0; k <= total; ++k) {
     const Positions x = PositionsOf(state.poses);
-    const ConnectivityTerms terms = ComputeConnectivityTerms(x, scenario.controller);
+    // As the coordinator computes them: the terms and lambda2 from one factorization.
+    const CoordinatorTerms coordinator =
+        ComputeCoordinatorTerms(x, scenario.controller, lambda2_state);
+    const ConnectivityTerms& terms = coordinator.terms;
     // The coordinator's swarm-wide factor, then each agent's own command scaled by it.
     const StepScale scale = ComputeStepScale(scenario, state.poses, terms);
+    const LocalIndex index = BuildLocalIndex(x, scenario.controller, terms);
     for (int i = 0; i < n; ++i) {
-      commands[i] = ScaleCommand(scenario, i, RobotCommand(scenario, i, state.poses, x, terms),
-                                 scale.Factor());
+      commands[i] = ScaleCommand(
+          scenario, i, RobotCommand(scenario, i, state.poses, x, terms, index), scale.Factor());
     }
 
-    const Diagnostics diag = Diagnose(x, scenario.controller.bump);
     TickRecord record;
     record.tick = k;
     record.t_s = static_cast<double>(k) * scenario.TickPeriod();
     record.poses = state.poses;
     record.log_det_m = terms.log_det_m;
-    record.lambda2 = diag.lambda2;
+    record.lambda2 = coordinator.lambda2;
     record.beta = terms.beta;
-    record.min_pair_distance_m = diag.min_pair_distance_m;
+    record.min_pair_distance_m = MinPairDistance(x);
     record.step = scale;
 
     if (k < total) {

@@ -10,11 +10,13 @@
 #include <numeric>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "random_config.hpp"
 #include "swarm/core/controller.hpp"
 #include "swarm/core/graph.hpp"
+#include "swarm/core/potentials.hpp"
 
 namespace swarm {
 namespace {
@@ -291,6 +293,95 @@ TEST(SparseGraph, WarmStartFollowsAMovingSwarm) {
   const GraphAnalysis a = AnalyzeGraphSparse(x, kTableOne, &stale);
   EXPECT_EQ(stale.vector.size(), x.cols());
   EXPECT_NEAR(*a.lambda2, Lambda2(Laplacian(x, kTableOne)), 1e-9 * *a.lambda2);
+}
+
+// The all-pairs loops the large-swarm paths replace (the code below kSparseGraphMinRobots).
+double MinPairDistanceAllPairs(const Positions& x) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    for (Eigen::Index j = i + 1; j < x.cols(); ++j)
+      best = std::min(best, (x.col(i) - x.col(j)).norm());
+  }
+  return best;
+}
+
+double AvoidancePotentialAllPairs(const Positions& x, const AvoidanceParams& p) {
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < x.cols(); ++i) {
+    for (Eigen::Index j = i + 1; j < x.cols(); ++j) {
+      total += PairAvoidancePotential((x.col(i) - x.col(j)).norm(), p);
+    }
+  }
+  return total;
+}
+
+// Swarms of several shapes at and above the threshold: random trees (dense and sparse
+// placements), a uniform scatter, robots on a line, coincident robots, two far clusters.
+std::vector<std::pair<std::string, Positions>> LargeSwarms(std::mt19937& rng) {
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const auto uniform = [&](int n, double half_width_m) {
+    Positions x(2, n);
+    for (double& v : x.reshaped()) v = half_width_m * unit(rng);
+    return x;
+  };
+  std::vector<std::pair<std::string, Positions>> out;
+  for (const int n : {int(kSparseGraphMinRobots), 200, 700}) {
+    out.emplace_back("tree " + std::to_string(n), test::RandomConnectedConfig(rng, n, kTableOne));
+    test::ConfigOptions spread;
+    spread.step_lo = 0.7;
+    spread.step_hi = 0.95;
+    out.emplace_back("spread tree " + std::to_string(n),
+                     test::RandomConnectedConfig(rng, n, kTableOne, spread));
+    const Positions scatter = uniform(n, 20.0);
+    out.emplace_back("scatter " + std::to_string(n), scatter);
+    out.emplace_back("chain " + std::to_string(n), Chain(n, kTableOne, rng));
+    Positions twins = scatter;
+    twins.col(n - 1) = twins.col(n / 2);
+    out.emplace_back("coincident pair " + std::to_string(n), twins);
+    Positions clusters = uniform(n, 1.0);
+    clusters.rightCols(n / 2).array() += 1e4;
+    out.emplace_back("two clusters " + std::to_string(n), clusters);
+  }
+  return out;
+}
+
+// What `swarm sim` and the recorder compute every tick for large swarms (Diagnose, the guard's
+// prediction): the same minimum distance and avoidance potential as the all-pairs loops, bit
+// for bit; log D as AnalyzeGraphSparse's, bit for bit; lambda2 as the dense solver's to 1e-9.
+TEST(SparseGraph, LargeSwarmDiagnosticsMatchTheAllPairsLoops) {
+  std::mt19937 rng(61);
+  const AvoidanceParams avoid{1.0, 0.25};
+  for (const auto& [what, x] : LargeSwarms(rng)) {
+    EXPECT_EQ(MinPairDistance(x), MinPairDistanceAllPairs(x)) << what;
+    EXPECT_EQ(AvoidancePotential(x, avoid), AvoidancePotentialAllPairs(x, avoid)) << what;
+    const GraphAnalysis sparse = AnalyzeGraphSparse(x, kTableOne);
+    EXPECT_EQ(LogDetMOf(x, kTableOne), sparse.log_det_m) << what;
+    EXPECT_EQ(LogDetMSparse(x, kTableOne), sparse.log_det_m) << what;
+    if (x.cols() <= 200) {
+      const Eigen::MatrixXd l = Laplacian(x, kTableOne);
+      Lambda2WarmStart state;
+      const double want = Lambda2(l);
+      const double lambda_max = l.diagonal().maxCoeff() * 2.0;  // Gershgorin bound
+      EXPECT_LE(std::abs(Lambda2Of(x, kTableOne, state) - want),
+                std::max(1e-9 * want, 64.0 * std::numeric_limits<double>::epsilon() * lambda_max))
+          << what;
+    }
+  }
+}
+
+// Below the threshold the functions are the dense ones, bit for bit.
+TEST(SparseGraph, SmallSwarmDiagnosticsAreTheDenseFunctions) {
+  std::mt19937 rng(62);
+  const AvoidanceParams avoid{1.0, 0.25};
+  for (const int n : {1, 2, 5, int(kSparseGraphMinRobots) - 1}) {
+    const Positions x = test::RandomConnectedConfig(rng, n, kTableOne);
+    const Eigen::MatrixXd l = Laplacian(x, kTableOne);
+    Lambda2WarmStart state;
+    EXPECT_EQ(LogDetMOf(x, kTableOne), LogDetM(l)) << n;
+    EXPECT_EQ(Lambda2Of(x, kTableOne, state), n < 2 ? 0.0 : Lambda2(l)) << n;
+    EXPECT_EQ(MinPairDistance(x), MinPairDistanceAllPairs(x)) << n;
+    EXPECT_EQ(AvoidancePotential(x, avoid), AvoidancePotentialAllPairs(x, avoid)) << n;
+  }
 }
 
 TEST(SparseGraph, DeterministicAndDispatchedBySize) {

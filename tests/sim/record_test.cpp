@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 namespace swarm::sim {
 namespace {
@@ -120,6 +122,17 @@ TEST(SummaryBuilder, CountsTheStepFactor) {
   EXPECT_EQ(j["settled"], true);
   s.guard.enabled = false;
   EXPECT_TRUE(nlohmann::json::parse(SummaryJson(sum, s))["guard"].is_null());
+}
+
+TEST(GoalHull, LargestDistanceOfThePointsToTheHull) {
+  const std::vector<Eigen::Vector2d> square{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}};
+  EXPECT_EQ(MaxDistanceToConvexHull({}, square), 0.0);
+  EXPECT_EQ(MaxDistanceToConvexHull({{1.0, 0.5}, {0.0, 2.0}}, square), 0.0);  // inside, on it
+  EXPECT_NEAR(MaxDistanceToConvexHull({{1.0, 0.5}, {3.0, 1.0}, {-1.0, -1.0}}, square),
+              std::sqrt(2.0), 1e-12);
+  // A degenerate hull (a segment, a point): the distance to the points' outline.
+  EXPECT_NEAR(MaxDistanceToConvexHull({{1.0, 1.0}}, {{0, 0}, {2, 0}}), 1.0, 1e-12);
+  EXPECT_NEAR(MaxDistanceToConvexHull({{3.0, 4.0}}, {{0, 0}}), 5.0, 1e-12);
 }
 
 }  // namespace

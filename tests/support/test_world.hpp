@@ -85,7 +85,8 @@ class TestWorld {
   void PublishConnectivity(std::uint64_t k, const std::vector<Pose2>& poses,
                            const StepScale& step) {
     const Positions x = PositionsOf(poses);
-    const double lambda2 = sim::Diagnose(x, scenario.controller.bump).lambda2;
+    Lambda2WarmStart cold;
+    const double lambda2 = Lambda2Of(x, scenario.controller.bump, cold);
     const msg::Connectivity c =
         runtime::MakeConnectivity(scenario, k, 0, Terms(poses), lambda2, step);
     connectivity_writer.write(msg::WireView(c));

@@ -95,6 +95,10 @@ GraphAnalysis AnalyzeGraphSparse(const Positions& positions, const BumpParams& b
 double Lambda2Sparse(const Positions& positions, const BumpParams& bump,
                      Lambda2WarmStart* lambda2 = nullptr);
 
+/// log D alone on the sparse path: the pairs and the factor of AnalyzeGraphSparse, without the
+/// selected inversion; -infinity when disconnected, 0 for fewer than two robots.
+double LogDetMSparse(const Positions& positions, const BumpParams& bump);
+
 /// d(log D)/d x_k = tr(M^-1 dM/dx_k) (Jacobi's formula, section IV-A), in 1/m, from the edge
 /// factors of AnalyzeGraph: sum over edges (k, j) of psi'(d_kj) R_kj (x_k - x_j) / d_kj.
 /// Scans the whole list, O(edges).
@@ -124,6 +128,18 @@ Eigen::Vector2d LogDetGradient(int k, const Positions& positions, const BumpPara
                                std::span<const EdgeFactor> edges, const EdgeIncidence& incidence);
 
 /// Smallest distance between any two robots, metres (+infinity for fewer than two robots).
+/// All pairs below kSparseGraphMinRobots robots; from there on the pairs of a NeighbourGrid whose
+/// cell grows from about the mean spacing until it holds a pair, O(N log N) for a spread swarm.
+/// Each distance is computed as the all-pairs loop does, so both give the same value bit for bit.
 double MinPairDistance(const Positions& positions);
+
+/// log D alone, without the resistances: LogDetM(Laplacian(...)) below kSparseGraphMinRobots
+/// robots (bit for bit), the sparse factor's log D from there on (as AnalyzeGraphSparse's);
+/// -infinity when disconnected, 0 for fewer than two robots.
+double LogDetMOf(const Positions& positions, const BumpParams& bump);
+
+/// lambda2 alone: Lambda2(Laplacian(...)) below kSparseGraphMinRobots robots (bit for bit),
+/// Lambda2Sparse warm-started from and updating `state` from there on; 0 for fewer than two.
+double Lambda2Of(const Positions& positions, const BumpParams& bump, Lambda2WarmStart& state);
 
 }  // namespace swarm

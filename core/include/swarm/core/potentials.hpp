@@ -46,7 +46,9 @@ double PairAvoidancePotential(double distance_m, const AvoidanceParams& params);
 /// dVa_ij/dd = 4 d (R^2 - r^2)(d^2 - R^2) / (d^2 - r^2)^3 inside (r, R), zero outside; 1/m.
 double PairAvoidanceDerivative(double distance_m, const AvoidanceParams& params);
 
-/// Va = sum_i sum_{j != i} Va_ij / 2, the swarm's total avoidance potential.
+/// Va = sum_i sum_{j != i} Va_ij / 2, the swarm's total avoidance potential. All pairs below
+/// kSparseGraphMinRobots robots, the pairs closer than R of a NeighbourGrid from there on (the
+/// same sum bit for bit, O(N log N + pairs)).
 double AvoidancePotential(const Positions& positions, const AvoidanceParams& params);
 
 /// grad_k Va = sum_{j != k} dVa_kj/dd (x_k - x_j) / d_kj, in 1/m. Looks at all N robots.

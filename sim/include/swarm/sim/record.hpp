@@ -34,8 +34,12 @@ struct Diagnostics {
   double min_pair_distance_m = 0.0;
 };
 
-/// log D, lambda2 and the closest pair for the given positions.
-Diagnostics Diagnose(const Positions& positions, const BumpParams& bump);
+/// log D, lambda2 and the closest pair for the given positions: exactly the dense functions'
+/// values below kSparseGraphMinRobots robots, the sparse path's from there on (LogDetMOf,
+/// Lambda2Of, MinPairDistance), so a run of 10 000 robots costs O(N log N + fill) a tick.
+/// `lambda2_state` carries lambda2's eigenvector from one tick to the next (one per run).
+Diagnostics Diagnose(const Positions& positions, const BumpParams& bump,
+                     Lambda2WarmStart& lambda2_state);
 
 /// Speed and turn rate to log for a command: (v, omega) for unicycles, (|(vx, vy)|, 0) for
 /// single integrators.
@@ -135,9 +139,10 @@ class SummaryBuilder {
   std::vector<Eigen::Vector2d> last_velocity_;
 };
 
-/// Distance from a point to the convex hull of a set of points (0 inside), metres.
-double DistanceToConvexHull(const Eigen::Vector2d& point,
-                            const std::vector<Eigen::Vector2d>& hull_points);
+/// The largest distance from any of `points` to the convex hull of `hull_points` (0 for a point
+/// inside), metres; 0 when `points` is empty. The hull is built once: O((P + H) log H).
+double MaxDistanceToConvexHull(const std::vector<Eigen::Vector2d>& points,
+                               const std::vector<Eigen::Vector2d>& hull_points);
 
 /// summary.json text (pretty-printed; absent optional fields are null).
 std::string SummaryJson(const Summary& summary, const Scenario& scenario);
