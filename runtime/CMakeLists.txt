@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 add_library(swarm_runtime
   src/bus.cpp
   src/clock.cpp
+  src/estop.cpp
   src/latency_histogram.cpp
   src/options.cpp
   src/peer_watch.cpp

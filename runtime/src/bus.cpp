@@ -28,6 +28,7 @@ Bus::Bus(dds::Participant participant)
       command_(participant_, t::kCommand, &swarm_msg_Command_desc, t::CommandQos(1)),
       scenario_(participant_, t::kScenario, &swarm_msg_ScenarioDoc_desc, t::LatchedQos()),
       run_control_(participant_, t::kRunControl, &swarm_msg_RunControl_desc, t::LatchedQos()),
-      ready_(participant_, t::kReady, &swarm_msg_Ready_desc, t::LatchedQos()) {}
+      ready_(participant_, t::kReady, &swarm_msg_Ready_desc, t::LatchedQos()),
+      estop_(participant_, t::kEStop, &swarm_msg_EmergencyStop_desc, t::EStopWriterQos()) {}
 
 }  // namespace swarm::runtime

@@ -25,4 +25,16 @@ Qos LatchedQos() {
   return q;
 }
 
+Qos EStopWriterQos() {
+  Qos q = LatchedQos();
+  q.liveliness_automatic(std::chrono::seconds(1));
+  return q;
+}
+
+Qos EStopReaderQos() {
+  Qos q = EStopWriterQos();
+  q.keep_all();
+  return q;
+}
+
 }  // namespace swarm::runtime::topics

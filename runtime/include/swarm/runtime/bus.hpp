@@ -28,6 +28,7 @@ class Bus {
   dds::Topic<swarm_msg_ScenarioDoc>& scenario() { return scenario_; }
   dds::Topic<swarm_msg_RunControl>& run_control() { return run_control_; }
   dds::Topic<swarm_msg_Ready>& ready() { return ready_; }
+  dds::Topic<swarm_msg_EmergencyStop>& estop() { return estop_; }
 
  private:
   explicit Bus(dds::Participant participant);
@@ -39,6 +40,7 @@ class Bus {
   dds::Topic<swarm_msg_ScenarioDoc> scenario_;
   dds::Topic<swarm_msg_RunControl> run_control_;
   dds::Topic<swarm_msg_Ready> ready_;
+  dds::Topic<swarm_msg_EmergencyStop> estop_;
 };
 
 }  // namespace swarm::runtime

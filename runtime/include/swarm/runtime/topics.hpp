@@ -19,6 +19,7 @@ inline constexpr const char* kCommand = "swarm/command";            ///< swarm_m
 inline constexpr const char* kScenario = "swarm/scenario";          ///< swarm_msg_ScenarioDoc
 inline constexpr const char* kRunControl = "swarm/run_control";     ///< swarm_msg_RunControl
 inline constexpr const char* kReady = "swarm/ready";                ///< swarm_msg_Ready
+inline constexpr const char* kEStop = "swarm/estop";                ///< swarm_msg_EmergencyStop
 
 /// Writer history depth of the per-tick topics: how many ticks a slow reliable reader may lag
 /// before it loses frames.
@@ -46,5 +47,15 @@ Qos CommandQos(int32_t depth, std::optional<Duration> deadline = std::nullopt);
 /// transient-local, keep-last 1, so a process that joins late still receives the current
 /// scenario, the run's end and who is ready.
 Qos LatchedQos();
+
+/// swarm/estop writers (every holder's, `swarm estop`'s): LatchedQos (reliable,
+/// transient-local, keep-last 1: the writer's one sample is its current stop state) plus
+/// automatic liveliness with a 1 s lease, so a killed holder stops counting as matched within
+/// it instead of the 10 s participant lease.
+Qos EStopWriterQos();
+/// swarm/estop readers: as the writers but keep-all. The topic is keyless and every holder
+/// writes it, so with keep-last 1 a late joiner receiving every holder's state at once would keep
+/// only the last to arrive, which may be an older one.
+Qos EStopReaderQos();
 
 }  // namespace swarm::runtime::topics
