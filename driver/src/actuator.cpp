@@ -9,6 +9,8 @@
 
 namespace swarm::driver {
 
+bool StopsNow(const GateOutput& out) { return out.fresh && out.status == GateStatus::kEmergencyStop; }
+
 CreateOiActuator::CreateOiActuator(SerialPort port, const CreateOiConfig& config)
     : port_(std::move(port)), config_(config) {
   port_.WriteAll(oi::StartSession(config_.mode));
@@ -38,7 +40,9 @@ void CreateOiActuator::Apply(const GateOutput& out, std::int64_t now_ns) {
           ? oi::WheelSpeedsFor(out.command.v_mps, out.command.omega_radps, config_.wheelbase_m,
                                config_.max_wheel_speed_mps)
           : oi::WheelSpeeds{};
-  if (!last_ || speeds != *last_ || now_ns - last_sent_ns_ >= kOiRefreshNs) Send(speeds, now_ns);
+  if (!last_ || speeds != *last_ || now_ns - last_sent_ns_ >= kOiRefreshNs || StopsNow(out)) {
+    Send(speeds, now_ns);
+  }
 }
 
 void CreateOiActuator::Shutdown() {
@@ -96,7 +100,8 @@ void CmdVelActuator::Apply(const GateOutput& out, std::int64_t now_ns) {
     if (out.fresh) Publish(TwistFor(model_, out.command, out.heading_rad));
     return;
   }
-  if (moving_ || !last_zero_ns_ || now_ns - *last_zero_ns_ >= kStoppedTwistPeriodNs) {
+  if (moving_ || StopsNow(out) || !last_zero_ns_ ||
+      now_ns - *last_zero_ns_ >= kStoppedTwistPeriodNs) {
     Publish(geometry_msgs_msg_dds__Twist_{});
     last_zero_ns_ = now_ns;
   }

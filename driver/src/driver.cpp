@@ -46,10 +46,12 @@ Driver::Driver(runtime::Bus& bus, const Scenario& scenario, int index, const Dri
       poses_(bus, scenario, t::kTickWriterDepth, /*lockstep=*/false, peers),
       command_reader_(bus.command(), t::CommandQos(1)),
       run_end_(bus),
+      estop_(bus, "driver " + std::to_string(id_)),
       waitset_(bus.participant()) {
   waitset_.attach(poses_.reader());
   waitset_.attach(command_reader_);
   waitset_.attach(run_end_.reader());
+  waitset_.attach(estop_.reader());
   waitset_.attach(stop_.guard());
 }
 
@@ -64,6 +66,10 @@ void Driver::TakePoses(std::int64_t now_ns) {
 void Driver::TakeCommands(std::int64_t now_ns) {
   command_reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
     if (s.robot_id != id_) return;
+    if (stopped_) {
+      ++ignored_while_stopped_;
+      return;
+    }
     const auto command = runtime::ReadCommand(s);
     if (!command) {
       if (nonfinite_commands_.Count(now_ns) > 0) {
@@ -74,6 +80,30 @@ void Driver::TakeCommands(std::int64_t now_ns) {
     }
     gate_.OnCommand(s.tick, *command, now_ns);
   });
+}
+
+bool Driver::TakeStop() {
+  if (!estop_.Poll()) return false;
+  const bool was = stopped_;
+  stopped_ = estop_.Stops(id_);
+  if (stopped_ && !was) {
+    gate_.ClearCommands();  // nothing received before the stop may pass after its release
+    spdlog::warn("emergency stop: zeroing robot {} and ignoring its commands", id_);
+  } else if (!stopped_ && was) {
+    spdlog::info("emergency stop released for robot {}: new commands pass ({} ignored while "
+                 "stopped)", id_, ignored_while_stopped_);
+  }
+  return stopped_ && !was;
+}
+
+GateOutput Driver::Output(std::int64_t now_ns, bool just_stopped) {
+  GateOutput out = gate_.Evaluate(now_ns);
+  if (stopped_ || !estop_.heard_other()) {
+    out = GateOutput{};
+    out.status = stopped_ ? GateStatus::kEmergencyStop : GateStatus::kNoStopHolder;
+    out.fresh = just_stopped;
+  }
+  return out;
 }
 
 void Driver::LogMatches() {
@@ -96,9 +126,10 @@ void Driver::LogTotals() const {
   const GateCounts& c = gate_.counts();
   spdlog::info(
       "totals: {} frames; commands: {} accepted, {} zero; dropped: {} stale command, "
-      "{} invalid pose, {} stale or missing frame, {} non-finite",
+      "{} invalid pose, {} stale or missing frame, {} non-finite; {} ignored under an emergency "
+      "stop",
       frames_, c.accepted, c.zero, c.stale_command, c.invalid_pose, c.stale_pose,
-      nonfinite_commands_.total());
+      nonfinite_commands_.total(), ignored_while_stopped_);
 }
 
 int Driver::Run() {
@@ -119,11 +150,12 @@ int Driver::Run() {
       spdlog::info("run {} at tick {}: stopping the robot", end->Describe(), end->tick);
       break;
     }
+    const bool just_stopped = TakeStop();
     const std::int64_t now_ns = runtime::MonotonicNs();
     TakePoses(now_ns);
     TakeCommands(now_ns);
     const std::int64_t eval_ns = runtime::MonotonicNs();
-    const GateOutput out = gate_.Evaluate(eval_ns);
+    const GateOutput out = Output(eval_ns, just_stopped);
     LogTransition(out);
     actuator_.Apply(out, eval_ns);
   }

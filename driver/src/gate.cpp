@@ -34,6 +34,10 @@ const char* Describe(GateStatus status) {
       return "invalid pose (own pose not valid in the command's frame)";
     case GateStatus::kStalePose:
       return "stale pose (no frame within pose_timeout for the command)";
+    case GateStatus::kEmergencyStop:
+      return "emergency stop (swarm/estop)";
+    case GateStatus::kNoStopHolder:
+      return "no answer on swarm/estop yet (a stop may be latched)";
   }
   return "?";
 }
@@ -125,6 +129,13 @@ void CommandGate::JudgePending(std::int64_t now_ns) {
     active_.reset();
     pending_.reset();
   }
+}
+
+void CommandGate::ClearCommands() {
+  active_.reset();
+  pending_.reset();
+  fresh_ = false;
+  idle_status_ = GateStatus::kNoCommand;
 }
 
 GateOutput CommandGate::Evaluate(std::int64_t now_ns) {

@@ -26,6 +26,10 @@ class Actuator {
   virtual void Shutdown() = 0;
 };
 
+/// The output an emergency stop gives on receipt (fresh kEmergencyStop): every actuator then
+/// sends its zero at once, even when its last output was zero already.
+bool StopsNow(const GateOutput& out);
+
 /// Drive Direct is re-sent at least this often while the speeds stay the same (a lost byte
 /// costs at most this long).
 inline constexpr std::int64_t kOiRefreshNs = 200'000'000;

@@ -14,6 +14,7 @@
 #include "swarm/driver/config.hpp"
 #include "swarm/driver/gate.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/run_end.hpp"
@@ -35,12 +36,18 @@ class Driver {
          const runtime::PeerWatch* peers = nullptr);
 
   /// Runs until RunControl finished/aborted or a stop signal; stops the robot (Shutdown) and
-  /// returns 0.
+  /// returns 0. An emergency stop on swarm/estop that covers this robot zeroes it on receipt
+  /// (the waitset wakes on it) and commands are ignored until it is released; no command passes
+  /// before another process has answered on swarm/estop (a stop may be latched there).
   int Run();
 
  private:
   void TakePoses(std::int64_t now_ns);
   void TakeCommands(std::int64_t now_ns);
+  /// Takes swarm/estop; true when this robot just became stopped.
+  bool TakeStop();
+  /// The gate's output, overridden by the emergency stop.
+  GateOutput Output(std::int64_t now_ns, bool just_stopped);
   void LogMatches();
   void LogTransition(const GateOutput& out);
   void LogTotals() const;
@@ -56,9 +63,12 @@ class Driver {
   runtime::PoseIntake poses_;
   dds::Reader<swarm_msg_Command> command_reader_;
   runtime::RunEndWatch run_end_;
+  runtime::StopLatch estop_;
   dds::WaitSet waitset_;
 
   bool moving_ = false;
+  bool stopped_ = false;  ///< An emergency stop covers this robot.
+  std::int64_t ignored_while_stopped_ = 0;
   std::int64_t frames_ = 0;
   runtime::RateLimited nonfinite_commands_;
   std::uint32_t pose_matched_ = 0;

@@ -37,6 +37,9 @@ enum class GateStatus {
   kInvalidPose,    ///< The newest command's frame had this robot's pose invalid or missing.
   kStalePose,      ///< The newest command's frame is older than pose_timeout with no newer one,
                    ///< never came, or was skipped.
+  // Set by the driver over the gate's output (swarm/estop), never by the gate:
+  kEmergencyStop,  ///< An emergency stop covers this robot; commands are ignored.
+  kNoStopHolder,   ///< No process has answered on swarm/estop yet: a stop may be latched.
 };
 
 /// A short text for logs ("stale command", ...).
@@ -74,6 +77,9 @@ class CommandGate {
   void OnCommand(std::uint64_t tick, const Command& command, std::int64_t received_ns);
   /// The command to apply at `now_ns`.
   GateOutput Evaluate(std::int64_t now_ns);
+  /// Forgets the held and deferred commands (counts and frames stay): nothing received before
+  /// this call can pass after it (an emergency stop).
+  void ClearCommands();
 
   const GateCounts& counts() const noexcept { return counts_; }
 
