@@ -44,10 +44,12 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const Agent
       run_end_(bus),
       command_writer_(bus.command(), t::CommandQos(t::kTickWriterDepth)),
       ready_(bus, {runtime::kRoleAgent, id_}),
+      estop_(bus, "agent " + std::to_string(id_)),
       waitset_(bus.participant()) {
   waitset_.attach(poses_.reader());
   waitset_.attach(connectivity_reader_);
   waitset_.attach(run_end_.reader());
+  waitset_.attach(estop_.reader());
   waitset_.attach(stop_.guard());
 }
 
@@ -123,6 +125,14 @@ void Agent::CheckStaleness(std::int64_t now_ns) {
   }
 }
 
+void Agent::TakeStop() {
+  const bool was = estop_.Stops(id_);
+  if (estop_.Poll() && estop_.Stops(id_) && !was) {
+    Publish(LastKnownTick(), Command{});
+    spdlog::warn("emergency stop: commanding zero velocity until it is released");
+  }
+}
+
 void Agent::AnswerIfReady(std::int64_t now_ns) {
   if (stale_zeroed_ || !frame_ || !connectivity_) return;
   const std::uint64_t k = frame_->reading.tick;
@@ -131,6 +141,10 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
   last_answered_ = k;
   ++answered_;
   const runtime::FrameReading& r = frame_->reading;
+  if (estop_.Stops(id_)) {
+    Publish(k, Command{});
+    return;
+  }
   if (!r.Complete()) {
     if (const auto n = incomplete_.Count(now_ns)) {
       spdlog::warn(
@@ -167,6 +181,7 @@ int Agent::Run() {
       return runtime::kExitOk;
     }
     waitset_.wait(kWaitTimeout);
+    TakeStop();
     LogMatches();
     if (const auto end = run_end_.Poll()) {
       spdlog::info("run {} at tick {}: exiting ({} ticks answered)", end->Describe(), end->tick,

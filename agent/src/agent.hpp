@@ -2,7 +2,8 @@
 /// @file The agent loop of docs/runtime.md: robot K's controller as a process. It holds the
 /// newest PoseFrame and Connectivity, answers each tick k once both are for k with its own
 /// command scaled by the sample's step factor (ScaleCommand), and commands zero velocity when
-/// its data is stale, incomplete or when it is stopped.
+/// its data is stale, incomplete, when it is stopped, or while an emergency stop (swarm/estop)
+/// covers its robot (a zero at once on receipt, then every tick it answers).
 
 #include <cstdint>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/ready.hpp"
@@ -62,6 +64,8 @@ class Agent {
   void LogMatches();
   void CheckStaleness(std::int64_t now_ns);
   void AnswerIfReady(std::int64_t now_ns);
+  /// Takes swarm/estop; publishes a zero at once when this robot just became stopped.
+  void TakeStop();
   void Publish(std::uint64_t tick, const Command& command);
   /// Tick a zero command (stale data, stop) is published for.
   std::uint64_t LastKnownTick() const;
@@ -78,6 +82,7 @@ class Agent {
   runtime::RunEndWatch run_end_;
   dds::Writer<swarm_msg_Command> command_writer_;
   runtime::ReadyAnnouncer ready_;
+  runtime::StopLatch estop_;
   dds::WaitSet waitset_;
 
   std::optional<HeldFrame> frame_;

@@ -193,6 +193,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
       run_end_(bus),
       scenario_reader_(bus.scenario(), t::LatchedQos()),
       ready_(bus, {runtime::kRoleRecorder, -1}),
+      estop_(bus, "recorder"),
       waitset_(bus.participant()),
       rows_(scenario,
             static_cast<std::uint64_t>(
@@ -274,6 +275,7 @@ void Recorder::TakeAll() {
       run_end_.Poll([&](const swarm_msg_RunControl& rc, const dds_sample_info_t& info) {
         run_file_.RunControl(rc, wall_ns, SourceNs(info));
       });
+  if (estop_.Poll()) spdlog::info("emergency stop event after recorded tick {}", rows_written_ - 1);
   if (end && !end_) {
     end_ = end;
     spdlog::info("run {} at tick {}", end_->Describe(), end_->tick);

@@ -23,6 +23,7 @@
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runlog/run_file.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/latency_histogram.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
@@ -180,6 +181,7 @@ class Recorder {
   runtime::RunEndWatch run_end_;
   dds::Reader<swarm_msg_ScenarioDoc> scenario_reader_;  ///< Only for run.mcap.
   runtime::ReadyAnnouncer ready_;
+  runtime::StopLatch estop_;  ///< Logs each emergency stop event (and holds the latch).
   dds::WaitSet waitset_;
   RowAssembler rows_;
   CommandLag lag_;

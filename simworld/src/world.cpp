@@ -30,6 +30,7 @@ World::World(runtime::Bus& bus, Scenario scenario, msg::ScenarioDoc doc, WorldOp
       link_(bus, doc),
       latency_(scenario_.robots.size(), controlled_, options_.keep_latency_per_tick),
       inbox_(bus, scenario_, latency_, stats_),
+      estop_(bus, "simworld"),
       waitset_(bus.participant()),
       state_(InitialState(scenario_)) {
   waitset_.attach(inbox_.reader());
@@ -142,6 +143,10 @@ int World::Run() {
       if (scenario_.robots[i].script) {
         commands[i] = RobotCommand(scenario_, static_cast<int>(i), state_.poses, x, no_terms);
       }
+    }
+    estop_.Poll();
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      if (estop_.Stops(scenario_.robots[i].id)) commands[i] = Command{};
     }
     StepWorld(scenario_, commands, state_);
   }

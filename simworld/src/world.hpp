@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "command_inbox.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "loop_latency.hpp"
 #include "stats.hpp"
 #include "swarm/core/scenario.hpp"
@@ -102,6 +103,7 @@ class World {
   runtime::WorldLink link_;
   LoopLatency latency_;
   CommandInbox inbox_;
+  runtime::StopLatch estop_;  ///< Robots it covers are not stepped (scripted ones too).
   dds::WaitSet waitset_;
 
   SwarmState state_;
