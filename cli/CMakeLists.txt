@@ -1,4 +1,4 @@
-# `swarm`: the user-facing entry point (subcommands sim, run, report, deploy, view, scenario).
+# `swarm`: the user-facing entry point (subcommands sim, run, report, deploy, view, scenario, estop).
 find_package(CLI11 REQUIRED)
 add_executable(swarm
   src/main.cpp
@@ -10,6 +10,7 @@ add_executable(swarm
   src/interrupt.cpp
   src/view_command.cpp
   src/scenario_command.cpp
+  src/estop_command.cpp
 )
 target_link_libraries(swarm PRIVATE swarm::runtime swarm::sim swarm::scenario swarm::launch swarm::deploy swarm::driver swarm::mocap swarm::runlog_run
                       CLI11::CLI11)

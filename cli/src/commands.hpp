@@ -39,4 +39,8 @@ CommandMain AddScenarioCommand(CLI::App& app);
 /// and in Foxglove.
 CommandMain AddViewCommand(CLI::App& app);
 
+/// `swarm estop [--domain D] [--reason TEXT] [--robots 1,2] [--release] [--timeout S]`: the
+/// emergency stop (swarm/estop), confirmed by the processes of the domain.
+CommandMain AddEStopCommand(CLI::App& app);
+
 }  // namespace swarm::cli
