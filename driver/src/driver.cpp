@@ -67,7 +67,10 @@ void Driver::TakeCommands(std::int64_t now_ns) {
   command_reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
     if (s.robot_id != id_) return;
     if (stopped_) {
-      ++ignored_while_stopped_;
+      if (const auto n = ignored_while_stopped_.Count(now_ns)) {
+        spdlog::warn("ignored {} command(s) under the emergency stop ({} in total)", n,
+                     ignored_while_stopped_.total());
+      }
       return;
     }
     const auto command = runtime::ReadCommand(s);
@@ -91,18 +94,17 @@ bool Driver::TakeStop() {
     spdlog::warn("emergency stop: zeroing robot {} and ignoring its commands", id_);
   } else if (!stopped_ && was) {
     spdlog::info("emergency stop released for robot {}: new commands pass ({} ignored while "
-                 "stopped)", id_, ignored_while_stopped_);
+                 "stopped)", id_, ignored_while_stopped_.total());
   }
   return stopped_ && !was;
 }
 
 GateOutput Driver::Output(std::int64_t now_ns, bool just_stopped) {
-  GateOutput out = gate_.Evaluate(now_ns);
-  if (stopped_ || !estop_.heard_other()) {
-    out = GateOutput{};
-    out.status = stopped_ ? GateStatus::kEmergencyStop : GateStatus::kNoStopHolder;
-    out.fresh = just_stopped;
-  }
+  // Not asked meanwhile, so a command's first output (fresh) is not lost while it is held.
+  if (!stopped_ && estop_.heard_other()) return gate_.Evaluate(now_ns);
+  GateOutput out;
+  out.status = stopped_ ? GateStatus::kEmergencyStop : GateStatus::kNoStopHolder;
+  out.fresh = just_stopped;
   return out;
 }
 
@@ -129,7 +131,7 @@ void Driver::LogTotals() const {
       "{} invalid pose, {} stale or missing frame, {} non-finite; {} ignored under an emergency "
       "stop",
       frames_, c.accepted, c.zero, c.stale_command, c.invalid_pose, c.stale_pose,
-      nonfinite_commands_.total(), ignored_while_stopped_);
+      nonfinite_commands_.total(), ignored_while_stopped_.total());
 }
 
 int Driver::Run() {

@@ -1,6 +1,7 @@
 # swarm-driver: the gate, the Open Interface bytes, the Twist mapping and the config in-process
 # (quick); the real binary against a fake Create on a pseudo-terminal and a plain DDS cmd_vel
-# reader (integration). DDS domains 210-218 (driver_process_test.cpp).
+# reader (integration), and the emergency stop (swarm estop). DDS domains 210-218 and 60-63
+# (driver_process_test.cpp).
 swarm_add_gtest(driver_unit_test
   SOURCES driver_unit_test.cpp
   LIBS swarm::driver
@@ -10,4 +11,4 @@ swarm_add_gtest(driver_process_test
   LIBS swarm::driver swarm::runtime swarm::scenario swarm::launch
   LABELS integration
   TIMEOUT 90)
-add_dependencies(driver_process_test swarm-driver)
+add_dependencies(driver_process_test swarm-driver swarm)

@@ -1,12 +1,14 @@
 // swarm-driver, run as the real binary: bad input and its exit codes; a fake Create on a
 // pseudo-terminal (fake_create.hpp) that decodes every byte; a plain DDS reader with the ROS 2
 // type name for cmd_vel. The test publishes the poses and commands itself.
-// DDS domains 210-218, one per test (215 + 216: swarm and ROS 2 domains of one test).
+// DDS domains 210-218, one per test (215 + 216: swarm and ROS 2 domains of one test); the
+// emergency stop's tests 60-64.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <termios.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,6 +25,7 @@
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/clock.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/run_end.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/runtime/wire.hpp"
@@ -59,7 +62,21 @@ std::string CreateConfig(const std::string& port, const std::string& mode) {
 
 Command Unicycle(double v, double omega) { return Command{0, 0, v, omega}; }
 
-/// The test's side of the swarm: it publishes pose frames and commands, and the run's end.
+/// An engaged stop of `robot_ids` (empty: every robot), or a release, after `latch`'s state.
+runtime::StopState StopOf(runtime::StopLatch& latch, bool engaged,
+                          std::vector<std::int32_t> robot_ids = {}) {
+  latch.Poll();
+  runtime::StopState s;
+  s.sequence = latch.state().sequence + 1;
+  s.engaged = engaged;
+  s.robot_ids = std::move(robot_ids);
+  s.issuer = "driver_process_test";
+  s.reason = "test";
+  return s;
+}
+
+/// The test's side of the swarm: it publishes pose frames and commands, and the run's end, and
+/// holds swarm/estop as an agent does (a driver passes no command before a holder answered).
 class SwarmSide {
  public:
   SwarmSide(int domain, const std::string& scenario_file)
@@ -68,7 +85,8 @@ class SwarmSide {
         pose_writer(bus.pose(), runtime::topics::PoseQos(runtime::topics::kTickWriterDepth)),
         command_writer(bus.command(),
                        runtime::topics::CommandQos(runtime::topics::kTickWriterDepth)),
-        run_control_writer(bus.run_control(), runtime::topics::LatchedQos()) {}
+        run_control_writer(bus.run_control(), runtime::topics::LatchedQos()),
+        estop(bus, "") {}
 
   /// Until the driver has matched our pose and command writers, on both sides (its log
   /// reports the reader side).
@@ -104,6 +122,7 @@ class SwarmSide {
   dds::Writer<swarm_msg_PoseFrame> pose_writer;
   dds::Writer<swarm_msg_Command> command_writer;
   dds::Writer<swarm_msg_RunControl> run_control_writer;
+  runtime::StopLatch estop;
 };
 
 /// A plain DDS reader of a ROS 2 Twist topic, as a ROS 2 node would subscribe.
@@ -507,6 +526,187 @@ TEST(DriverRos2, HolonomicBaseOnItsOwnRosDomain) {
     ASSERT_TRUE(got) << "no Twist for heading " << s.heading_rad << "\n" << ReadText(log);
   }
   EXPECT_EQ(swarm_domain.reader.matched_publications(), 0u);
+  driver.Signal(SIGTERM);
+  EXPECT_EQ(WaitExit(driver, 5000ms), std::optional<int>(0)) << ReadText(log);
+}
+
+// --- The emergency stop (swarm/estop) ---
+
+const WheelSpeeds kTurnLeft{300, 100};  // Unicycle(0.2, 0.8) at wheelbase 0.25 m
+
+/// Moves robot `id` with frame and command `k` (Unicycle(0.2, 0.8)).
+void Move(SwarmSide& swarm, int id, std::uint64_t k) {
+  swarm.PublishFrame(k, id);
+  swarm.PublishCommand(id, k, Unicycle(0.2, 0.8));
+}
+
+/// No Drive Direct other than 0 0 from event `from` on.
+::testing::AssertionResult OnlyZerosFrom(const FakeCreate::Events& ev, std::size_t from) {
+  for (std::size_t i = from; i < ev.size(); ++i) {
+    if (ev[i].op == OiEvent::kDriveDirect && !ev[i].IsDrive({0, 0})) {
+      return ::testing::AssertionFailure() << "event " << i << " moves: " << Describe(ev);
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+/// Commands `k0`.. while stopped: the driver says it ignores them (its reader keeps the newest
+/// command only, so how many it saw is not fixed), and the wheels stay at 0 0 from `from` on.
+void ExpectIgnored(CreateRig& rig, std::uint64_t k0, std::size_t from) {
+  for (std::uint64_t k = k0; k < k0 + 3; ++k) Move(rig.swarm, 2, k);
+  ASSERT_TRUE(WaitForText(rig.log, "under the emergency stop", 10s)) << rig.Trace();
+  EXPECT_TRUE(OnlyZerosFrom(rig.create.events(), from));
+}
+
+// Drive Direct 0 0 on receipt of the stop (not at the next refresh or command timeout),
+// commands ignored while it holds, and new commands move the robot once it is released.
+TEST(DriverEStop, CreateZerosOnReceiptAndIgnoresCommandsUntilReleased) {
+  CreateRig rig("estop_create", "safe", 60, 2);
+  ASSERT_TRUE(rig.WaitForSessionStart()) << rig.Trace();
+  ASSERT_TRUE(rig.swarm.WaitForDriver(rig.log)) << ReadText(rig.log);
+  Move(rig.swarm, 2, 0);
+  ASSERT_TRUE(rig.WaitForDrive(kTurnLeft, 0)) << rig.Trace();
+
+  const std::size_t mark = rig.create.events().size();
+  rig.swarm.estop.Publish(StopOf(rig.swarm.estop, true));
+  const auto zero = rig.WaitForDrive({0, 0}, mark);
+  ASSERT_TRUE(zero) << rig.Trace();
+  ASSERT_TRUE(WaitForText(rig.log, "stopped: emergency stop", 5s)) << rig.Trace();
+  const std::size_t zero_at = rig.create.events().size() - 1;
+  ASSERT_NO_FATAL_FAILURE(ExpectIgnored(rig, 1, mark));
+
+  rig.swarm.estop.Publish(StopOf(rig.swarm.estop, false));
+  ASSERT_TRUE(WaitForText(rig.log, "emergency stop released for robot 2", 5s)) << rig.Trace();
+  const std::size_t released_at = rig.create.events().size();
+  EXPECT_TRUE(OnlyZerosFrom(rig.create.events(), zero_at));  // release alone moves nothing
+  Move(rig.swarm, 2, 10);
+  ASSERT_TRUE(rig.WaitForDrive(kTurnLeft, released_at)) << rig.Trace();
+
+  rig.driver.Signal(SIGTERM);
+  ASSERT_NO_FATAL_FAILURE(ExpectExitedStoppedAndPassive(rig));
+  for (const std::string& e : rig.create.errors()) ADD_FAILURE() << e;
+}
+
+// A stop latched before the driver starts, by `swarm estop`, which has exited since: the test's
+// swarm side (an agent's latch) holds it. The driver never moves until the release.
+TEST(DriverEStop, StopLatchedBeforeTheDriverStarts) {
+  FakeCreate create;
+  const auto dir = TestDir("estop_latched");
+  const auto config = WriteFile(dir / "create.yaml", CreateConfig(create.path(), "safe"));
+  const auto log = dir / "driver.log";
+  SwarmSide swarm(61, kExp2);
+  // The swarm side re-publishes the stop, as every holder does, while the command waits for it.
+  std::atomic<bool> issuing{true};
+  std::thread holder([&] {
+    while (issuing) {
+      swarm.estop.Poll();
+      std::this_thread::sleep_for(1ms);
+    }
+  });
+  const ProcessResult issued = RunCommand(Program("swarm") + " estop --domain 61 --robots 2 " +
+                                          "--reason 'latched before the driver'");
+  issuing = false;
+  holder.join();
+  ASSERT_EQ(issued.exit_code, 0) << issued.output;
+  EXPECT_NE(issued.output.find("acknowledged by 1 reader(s); re-published (latched) by 1 of 1"),
+            std::string::npos)
+      << issued.output;
+  ASSERT_TRUE(swarm.estop.Stops(2));
+
+  Child driver("driver", DriverArgs(61, 2, config), log);
+  ASSERT_TRUE(swarm.WaitForDriver(log)) << ReadText(log);
+  ASSERT_TRUE(WaitForText(log, "EMERGENCY STOP engaged for robot(s) 2", 10s)) << ReadText(log);
+  for (std::uint64_t k = 0; k < 3; ++k) Move(swarm, 2, k);
+  ASSERT_TRUE(WaitForText(log, "under the emergency stop", 10s)) << ReadText(log);
+
+  swarm.estop.Publish(StopOf(swarm.estop, false));
+  ASSERT_TRUE(WaitForText(log, "emergency stop released for robot 2", 5s)) << ReadText(log);
+  const std::size_t released_at = create.events().size();
+  EXPECT_TRUE(OnlyZerosFrom(create.events(), 0));  // every command sent so far ignored
+  Move(swarm, 2, 10);
+  ASSERT_TRUE(create.WaitFor([](const OiEvent& e) { return e.IsDrive(kTurnLeft); },
+                             released_at, 5s))
+      << Describe(create.events()) << ReadText(log);
+  driver.Signal(SIGTERM);
+  EXPECT_EQ(WaitExit(driver, 5000ms), std::optional<int>(0)) << ReadText(log);
+}
+
+// The driver acts on swarm/estop alone: with the processes that fed it (world, agent) gone, a
+// stop from a third process still zeroes it at once, before its command timeout (2 s) would.
+TEST(DriverEStop, ReachesTheDriverWhenTheAgentAndWorldAreGone) {
+  FakeCreate create;
+  const auto dir = TestDir("estop_orphan");
+  const auto config = WriteFile(dir / "create.yaml",
+                                "kind: create_oi\ncommand_timeout: 2.0\npose_timeout: 1.0\n"
+                                "create_oi:\n  port: " +
+                                    create.path() +
+                                    "\n  baud: 57600\n  wheelbase: 0.25\n");
+  const auto log = dir / "driver.log";
+  std::optional<SwarmSide> swarm(std::in_place, 62, kExp2);
+  runtime::Bus issuer_bus(swarm->bus.participant().domain());  // one Domain per id a process
+  runtime::StopLatch issuer(issuer_bus, "");
+  Child driver("driver", DriverArgs(62, 2, config), log);
+  ASSERT_TRUE(swarm->WaitForDriver(log)) << ReadText(log);
+  ASSERT_TRUE(issuer.writer().wait_for_subscriptions(2, 20s));  // the driver's, the swarm's
+  Move(*swarm, 2, 0);
+  ASSERT_TRUE(create.WaitFor([](const OiEvent& e) { return e.IsDrive(kTurnLeft); }, 0, 5s))
+      << Describe(create.events()) << ReadText(log);
+
+  swarm.reset();  // world and agent gone, and the latch they held
+  const std::size_t mark = create.events().size();
+  issuer.Publish(StopOf(issuer, true));
+  ASSERT_TRUE(create.WaitFor([](const OiEvent& e) { return e.IsDrive({0, 0}); }, mark, 5s))
+      << Describe(create.events()) << ReadText(log);
+  ASSERT_TRUE(WaitForText(log, "stopped: emergency stop", 5s)) << ReadText(log);
+  EXPECT_EQ(Occurrences(ReadText(log), "stopped: stale"), 0u) << ReadText(log);
+  driver.Signal(SIGTERM);
+  EXPECT_EQ(WaitExit(driver, 5000ms), std::optional<int>(0)) << ReadText(log);
+}
+
+// ROS 2 cmd_vel: a stop of other robots leaves this one moving; one that covers it gives a zero
+// Twist on receipt and nothing else until the release; then commands pass again.
+TEST(DriverEStop, Ros2ZeroTwistOnReceiptAndScopedStops) {
+  const auto config = ConfigFile("estop_ros2", "ros2.yaml",
+                                 "kind: ros2_cmd_vel\ncommand_timeout: 0.5\npose_timeout: 1.0\n"
+                                 "ros2_cmd_vel:\n  namespace: /robot1\n");
+  SwarmSide swarm(63, kExp2);
+  TwistReader twists(swarm.bus.participant(), "rt/robot1/cmd_vel");
+  const auto log = config.parent_path() / "driver.log";
+  Child driver("driver", DriverArgs(63, 1, config), log);
+  ASSERT_TRUE(swarm.WaitForDriver(log)) << ReadText(log);
+  ASSERT_TRUE(twists.reader.wait_for_publications(1, 20s)) << ReadText(log);
+  ASSERT_TRUE(WaitForText(log, "cmd_vel subscriptions matched: 1", 20s)) << ReadText(log);
+  const Command go = Unicycle(0.2, 0.8);
+  const auto moves = [&](const Twist& t) { return IsUnicycle(t, go); };
+  std::uint64_t k = 0;
+  const auto move_and_see = [&] {
+    const std::size_t mark = twists.received.size();
+    swarm.PublishFrame(k, 1);
+    swarm.PublishCommand(1, k++, go);
+    return twists.WaitFor(moves, mark, 5s).has_value();
+  };
+  ASSERT_TRUE(move_and_see()) << ReadText(log);
+
+  swarm.estop.Publish(StopOf(swarm.estop, true, {2, 3}));  // not this robot
+  ASSERT_TRUE(WaitForText(log, "EMERGENCY STOP engaged for robot(s) 2, 3", 5s)) << ReadText(log);
+  ASSERT_TRUE(move_and_see()) << ReadText(log);
+
+  twists.Poll();
+  const std::size_t mark = twists.received.size();
+  swarm.estop.Publish(StopOf(swarm.estop, true, {1, 2, 3}));
+  ASSERT_TRUE(twists.WaitFor(IsZero, mark, 5s)) << ReadText(log);
+  for (int i = 0; i < 3; ++i) {
+    swarm.PublishFrame(k, 1);
+    swarm.PublishCommand(1, k++, go);
+  }
+  ASSERT_TRUE(WaitForText(log, "under the emergency stop", 5s)) << ReadText(log);
+  swarm.estop.Publish(StopOf(swarm.estop, false));
+  ASSERT_TRUE(WaitForText(log, "emergency stop released for robot 1", 5s)) << ReadText(log);
+  twists.Poll();
+  for (std::size_t i = mark; i < twists.received.size(); ++i) {
+    EXPECT_TRUE(IsZero(twists.received[i].twist)) << "Twist " << i << " while stopped";
+  }
+  ASSERT_TRUE(move_and_see()) << ReadText(log);
   driver.Signal(SIGTERM);
   EXPECT_EQ(WaitExit(driver, 5000ms), std::optional<int>(0)) << ReadText(log);
 }

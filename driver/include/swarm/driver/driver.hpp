@@ -68,7 +68,7 @@ class Driver {
 
   bool moving_ = false;
   bool stopped_ = false;  ///< An emergency stop covers this robot.
-  std::int64_t ignored_while_stopped_ = 0;
+  runtime::RateLimited ignored_while_stopped_;
   std::int64_t frames_ = 0;
   runtime::RateLimited nonfinite_commands_;
   std::uint32_t pose_matched_ = 0;
