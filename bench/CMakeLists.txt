@@ -39,3 +39,14 @@ add_executable(swarm_bench_mocap mocap_bench.cpp)
 target_include_directories(swarm_bench_mocap PRIVATE ${PROJECT_SOURCE_DIR}/tests/mocap)
 target_link_libraries(swarm_bench_mocap PRIVATE swarm::mocap swarm::runtime swarm::dds swarm::idl)
 add_dependencies(swarm_bench_mocap swarm-mocap swarm_bench_ddsping)
+
+# swarm_bench_estop: swarm/estop -> Drive Direct 0 0 on a fake Create's serial line and -> zero
+# Twist at a ROS 2 reader, through two real swarm-driver processes (100 trials by default). Not in
+# ctest; see docs/benchmarks.md, "Emergency stop".
+add_executable(swarm_bench_estop estop_latency.cpp)
+target_include_directories(swarm_bench_estop PRIVATE ${PROJECT_SOURCE_DIR}/tests
+                                                     ${PROJECT_SOURCE_DIR}/tests/driver)
+target_compile_definitions(swarm_bench_estop PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(swarm_bench_estop PRIVATE swarm::driver swarm::runtime swarm::scenario
+                                                swarm::launch swarm::dds swarm::idl)
+add_dependencies(swarm_bench_estop swarm-driver)
