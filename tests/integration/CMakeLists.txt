@@ -18,7 +18,8 @@ swarm_add_gtest(integration_lockstep_step_test
 add_dependencies(integration_lockstep_step_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
 
 # Faults injected into `swarm run`s (real time: a killed agent, SIGINT to the launcher, SIGTERM
-# to the coordinator; lockstep: the recorder paused): short runs, DDS domains 171-173 and 176.
+# to the coordinator; lockstep: the recorder paused; swarm estop mid-run): short runs, DDS domains
+# 171-173, 176 and 65.
 # The test joins the run's domain (loopback) to inject each fault at a known tick.
 swarm_add_gtest(integration_faults_test
   SOURCES faults_test.cpp

@@ -2,7 +2,8 @@
 // time an agent killed, the launcher interrupted, the coordinator terminated; in lockstep the
 // recorder paused. Each run is a short copy of experiment 2; faults are injected at a known
 // tick (the test reads swarm/pose).
-// DDS domains 171-173 and 176, one per test.
+// An emergency stop (swarm estop) in the middle of a real-time run.
+// DDS domains 171-173, 176 and 65, one per test.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "support/child.hpp"
+#include "support/process.hpp"
 #include "support/run_log.hpp"
 #include "support/scenario_runs.hpp"
 #include "swarm_run.hpp"
@@ -218,6 +220,43 @@ TEST(SwarmRunFaults, PausedRecorderInLockstepLosesNoRow) {
   EXPECT_EQ(summary.at("incomplete_rows"), 0) << summary.dump(2);
   const CsvLog log = ReadCsvLog((run.out / "log.csv").string());
   EXPECT_EQ(log.rows.size(), Ticks(duration_s) + 1);
+}
+
+// `swarm estop` at ~2 s of a real-time run of experiment 2: every holder (simworld, four agents,
+// the recorder) confirms it, and no robot moves from the tick after it returned to the end.
+TEST(SwarmRunEStop, StoppedMidRunNoRobotMovesAfterwards) {
+  const fs::path dir = TestDir("estop_run");
+  const fs::path scenario = ShortScenario(dir, "experiment2", 6);
+  TickWatcher ticks(65);
+  SwarmRun run(dir, scenario, 65);
+  ASSERT_TRUE(run.WaitForPid("simworld", 20s)) << run.Output();
+  ASSERT_TRUE(ticks.WaitForTick(Ticks(2.0), 30s)) << run.Output();
+  const ProcessResult stop =
+      RunCommand(std::string(SWARM_BIN_DIR) + "/swarm estop --domain 65 --reason mid-run");
+  // The world adopted the stop (and re-published it) before the command returned, so before
+  // stepping past the newest frame seen now.
+  const std::uint64_t stop_tick = *ticks.Latest();
+  ASSERT_EQ(stop.exit_code, 0) << stop.output;
+  EXPECT_NE(stop.output.find("re-published (latched) by 6 of 6 holder(s)"), std::string::npos)
+      << stop.output;
+
+  const auto rc = WaitExit(run.child, 60s);
+  ASSERT_TRUE(rc) << "swarm run still running\n" << run.Output();
+  EXPECT_EQ(*rc, 0) << run.Output();
+  EXPECT_NE(ReadText(run.ProcessLog("simworld")).find("EMERGENCY STOP engaged for every robot"),
+            std::string::npos);
+  EXPECT_NE(ReadText(run.ProcessLog("recorder")).find("emergency stop event after recorded tick"),
+            std::string::npos);
+  const CsvLog log = ReadCsvLog((run.out / "log.csv").string());
+  const std::size_t stopped_row = RowOf(log, stop_tick + 1);
+  ASSERT_LT(stopped_row + 100, log.rows.size()) << "the log ends before tick " << stop_tick + 100;
+  bool moved_before = false;
+  for (int id : {1, 2, 3, 4}) {
+    EXPECT_FALSE(PositionChanges(log, id, stopped_row))
+        << "robot " << id << " moves after tick " << stop_tick + 1;
+    moved_before = moved_before || PositionChanges(log, id, 0);
+  }
+  EXPECT_TRUE(moved_before) << "no robot moved before the stop";
 }
 
 }  // namespace
