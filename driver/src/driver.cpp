@@ -152,10 +152,12 @@ int Driver::Run() {
       spdlog::info("run {} at tick {}: stopping the robot", end->Describe(), end->tick);
       break;
     }
-    const bool just_stopped = TakeStop();
     const std::int64_t now_ns = runtime::MonotonicNs();
     TakePoses(now_ns);
     TakeCommands(now_ns);
+    // After the commands: those that came before a release are still ignored, and those that
+    // came with a stop are cleared by it.
+    const bool just_stopped = TakeStop();
     const std::int64_t eval_ns = runtime::MonotonicNs();
     const GateOutput out = Output(eval_ns, just_stopped);
     LogTransition(out);

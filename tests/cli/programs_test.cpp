@@ -94,5 +94,19 @@ TEST(SwarmView, BadBindAddressIsBadInput) {
   EXPECT_NE(r.output.find("not-an-address"), std::string::npos) << r.output;
 }
 
+TEST(EStopCommand, NoReaderExitsOneAndSaysNothingWasStopped) {
+  const auto r = RunCommand(Program("swarm") + " estop --domain 80 --timeout 0.5");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("no reader of swarm/estop on domain 80 within 0.5 s"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("nothing was stopped"), std::string::npos) << r.output;
+}
+
+TEST(EStopCommand, BadRobotsExitTwoNamingThem) {
+  const auto r = RunCommand(Program("swarm") + " estop --domain 80 --robots 1,x");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--robots 1,x"), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace swarm
