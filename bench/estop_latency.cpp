@@ -142,7 +142,10 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(50us);
     }
     const auto oi_zero = create.WaitFor(
-        [](const swarm::testing::OiEvent& e) { return e.IsDrive({0, 0}); }, stop_mark, 2000ms);
+        [](const swarm::testing::OiEvent& e) {
+          return e.IsDrive({0, 0});
+        },
+        stop_mark, 2000ms);
     if (!twist_zero || !oi_zero) {
       std::fprintf(stderr, "trial %d: no zero after the stop (logs in %s)\n", trial, dir.c_str());
       return 1;

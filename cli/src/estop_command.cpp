@@ -61,7 +61,8 @@ std::string Issuer() {
 }
 
 /// Polls `latch` every millisecond until `done()` or `deadline`; calls `every` each 100 ms.
-bool PollUntil(runtime::StopLatch& latch, const std::function<void(const runtime::StopLatch::Heard&)>& each,
+bool PollUntil(runtime::StopLatch& latch,
+               const std::function<void(const runtime::StopLatch::Heard&)>& each,
                const std::function<bool()>& done, Clock::time_point deadline,
                const std::function<void()>& every = {}) {
   auto next = Clock::now() + std::chrono::milliseconds(100);
@@ -91,8 +92,8 @@ int RunEStop(const EStopOptions& o) {
     }
     ids = *parsed;
   }
-  const auto timeout = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(o.timeout_s));
+  const auto timeout =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
   runtime::Bus bus(o.domain, "swarm estop");
   runtime::StopLatch latch(bus, "");  // the command reports itself; no log lines
   const dds_entity_t writer = latch.writer().handle();
@@ -118,7 +119,8 @@ int RunEStop(const EStopOptions& o) {
                            const std::set<dds_instance_handle_t>& small) {
     return std::includes(big.begin(), big.end(), small.begin(), small.end());
   };
-  if (!PollUntil(latch, each, [&] { return !readers().empty(); }, deadline)) {
+  if (!PollUntil(
+          latch, each, [&] { return !readers().empty(); }, deadline)) {
     std::fprintf(stderr,
                  "swarm estop: no reader of swarm/estop on domain %d within %g s: no driver, "
                  "agent, world or recorder runs there, or DDS cannot reach them "
@@ -144,8 +146,8 @@ int RunEStop(const EStopOptions& o) {
   runtime::StopRequest request{o.release, ids, o.reason, Issuer(), runtime::WallClockNs()};
   const auto next = runtime::NextStop(latch.state(), request);
   if (const auto* error = std::get_if<std::string>(&next)) {
-    std::fprintf(stderr, "swarm estop: --release --robots %s: %s (current: %s)\n",
-                 o.robots.c_str(), error->c_str(), latch.state().Describe().c_str());
+    std::fprintf(stderr, "swarm estop: --release --robots %s: %s (current: %s)\n", o.robots.c_str(),
+                 error->c_str(), latch.state().Describe().c_str());
     return kExitBadInput;
   }
   const runtime::StopState state = std::get<runtime::StopState>(next);
@@ -153,7 +155,8 @@ int RunEStop(const EStopOptions& o) {
   latch.Publish(state);
   // Acknowledged by every matched reader (reliable), then re-published by every holder; the
   // sample is re-sent every 100 ms meanwhile (receivers ignore repeats).
-  const bool acked = dds_wait_for_acks(writer, static_cast<dds_duration_t>(o.timeout_s * 1e9)) == DDS_RETCODE_OK;
+  const bool acked =
+      dds_wait_for_acks(writer, static_cast<dds_duration_t>(o.timeout_s * 1e9)) == DDS_RETCODE_OK;
   const bool latched = PollUntil(
       latch, each, [&] { return includes(echoed, holders()); }, Clock::now() + timeout,
       [&] { latch.Publish(state); });

@@ -9,7 +9,9 @@
 
 namespace swarm::driver {
 
-bool StopsNow(const GateOutput& out) { return out.fresh && out.status == GateStatus::kEmergencyStop; }
+bool StopsNow(const GateOutput& out) {
+  return out.fresh && out.status == GateStatus::kEmergencyStop;
+}
 
 CreateOiActuator::CreateOiActuator(SerialPort port, const CreateOiConfig& config)
     : port_(std::move(port)), config_(config) {

@@ -93,8 +93,10 @@ bool Driver::TakeStop() {
     gate_.ClearCommands();  // nothing received before the stop may pass after its release
     spdlog::warn("emergency stop: zeroing robot {} and ignoring its commands", id_);
   } else if (!stopped_ && was) {
-    spdlog::info("emergency stop released for robot {}: new commands pass ({} ignored while "
-                 "stopped)", id_, ignored_while_stopped_.total());
+    spdlog::info(
+        "emergency stop released for robot {}: new commands pass ({} ignored while "
+        "stopped)",
+        id_, ignored_while_stopped_.total());
   }
   return stopped_ && !was;
 }

@@ -11,8 +11,8 @@
 namespace swarm::runtime {
 
 bool StopState::Stops(std::int32_t robot_id) const {
-  return engaged && (robot_ids.empty() ||
-                     std::binary_search(robot_ids.begin(), robot_ids.end(), robot_id));
+  return engaged &&
+         (robot_ids.empty() || std::binary_search(robot_ids.begin(), robot_ids.end(), robot_id));
 }
 
 bool StopState::NewerThan(const StopState& other) const {

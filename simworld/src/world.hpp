@@ -13,13 +13,13 @@
 #include <vector>
 
 #include "command_inbox.hpp"
-#include "swarm/runtime/estop.hpp"
 #include "loop_latency.hpp"
 #include "stats.hpp"
 #include "swarm/core/scenario.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/runtime/world_link.hpp"
 

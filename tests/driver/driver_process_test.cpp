@@ -624,8 +624,8 @@ TEST(DriverEStop, StopLatchedBeforeTheDriverStarts) {
   const std::size_t released_at = create.events().size();
   EXPECT_TRUE(OnlyZerosFrom(create.events(), 0));  // every command sent so far ignored
   Move(swarm, 2, 10);
-  ASSERT_TRUE(create.WaitFor([](const OiEvent& e) { return e.IsDrive(kTurnLeft); },
-                             released_at, 5s))
+  ASSERT_TRUE(
+      create.WaitFor([](const OiEvent& e) { return e.IsDrive(kTurnLeft); }, released_at, 5s))
       << Describe(create.events()) << ReadText(log);
   driver.Signal(SIGTERM);
   EXPECT_EQ(WaitExit(driver, 5000ms), std::optional<int>(0)) << ReadText(log);
@@ -639,8 +639,7 @@ TEST(DriverEStop, ReachesTheDriverWhenTheAgentAndWorldAreGone) {
   const auto config = WriteFile(dir / "create.yaml",
                                 "kind: create_oi\ncommand_timeout: 2.0\npose_timeout: 1.0\n"
                                 "create_oi:\n  port: " +
-                                    create.path() +
-                                    "\n  baud: 57600\n  wheelbase: 0.25\n");
+                                    create.path() + "\n  baud: 57600\n  wheelbase: 0.25\n");
   const auto log = dir / "driver.log";
   std::optional<SwarmSide> swarm(std::in_place, 62, kExp2);
   runtime::Bus issuer_bus(swarm->bus.participant().domain());  // one Domain per id a process
@@ -655,7 +654,11 @@ TEST(DriverEStop, ReachesTheDriverWhenTheAgentAndWorldAreGone) {
   swarm.reset();  // world and agent gone, and the latch they held
   const std::size_t mark = create.events().size();
   issuer.Publish(StopOf(issuer, true));
-  ASSERT_TRUE(create.WaitFor([](const OiEvent& e) { return e.IsDrive({0, 0}); }, mark, 5s))
+  ASSERT_TRUE(create.WaitFor(
+      [](const OiEvent& e) {
+        return e.IsDrive({0, 0});
+      },
+      mark, 5s))
       << Describe(create.events()) << ReadText(log);
   ASSERT_TRUE(WaitForText(log, "stopped: emergency stop", 5s)) << ReadText(log);
   EXPECT_EQ(Occurrences(ReadText(log), "stopped: stale"), 0u) << ReadText(log);

@@ -1,6 +1,8 @@
 // The emergency stop's pieces (runtime/estop.hpp): how `swarm estop` derives the next state, the
 // --robots parser, the order of states, and the latch on in-process participants (a state
 // outlives its issuer through the holders that adopted it). DDS domain 81, loopback.
+#include "swarm/runtime/estop.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +13,6 @@
 #include <vector>
 
 #include "swarm/runtime/bus.hpp"
-#include "swarm/runtime/estop.hpp"
 
 namespace swarm::runtime {
 namespace {
@@ -54,7 +55,7 @@ TEST(EStop, StopsAddUpAndReleasesTakeAway) {
 TEST(EStop, SequencesOrderAfterTheCurrentAndByTime) {
   StopState current;
   current.sequence = 100;
-  EXPECT_EQ(Next(current, false, {}, 50).sequence, 101u);    // above the current one
+  EXPECT_EQ(Next(current, false, {}, 50).sequence, 101u);     // above the current one
   EXPECT_EQ(Next(current, false, {}, 5000).sequence, 5000u);  // or the clock, when later
   StopState a = Next(current, false, {}), b = a;
   b.issuer = "zz";

@@ -54,8 +54,7 @@ struct StopRequest {
 /// above the current one and at least `now_ns`, so issuers that could not read the current state
 /// still order by time. A release of some robots while every robot is stopped is refused (the
 /// error says so): the stop does not know the scenario's ids.
-std::variant<StopState, std::string> NextStop(const StopState& current,
-                                              const StopRequest& request);
+std::variant<StopState, std::string> NextStop(const StopState& current, const StopRequest& request);
 
 /// Parses "1,2,5" (ids >= 0, at least one) into ascending distinct ids; nullopt when malformed.
 std::optional<std::vector<std::int32_t>> ParseRobotIds(const std::string& text);
