@@ -19,6 +19,7 @@
 #include "swarm/dds/waitset.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/signals.hpp"
 #include "swarm/runtime/world_link.hpp"
 
@@ -102,6 +103,7 @@ class World {
   runtime::WorldLink link_;
   LoopLatency latency_;
   CommandInbox inbox_;
+  runtime::StopLatch estop_;  ///< Robots it covers are not stepped (scripted ones too).
   dds::WaitSet waitset_;
 
   SwarmState state_;
