@@ -97,8 +97,9 @@ void Bridge::LogCounters(const char* when) const {
   }
   if (ros2_) {
     const auto& r = ros2_->counters();
-    spdlog::info("{}: ROS 2: {} samples accepted; dropped: {} non-finite, {} bad quaternion", when,
-                 r.reports, r.dropped_nonfinite, r.dropped_bad_quaternion);
+    spdlog::info(
+        "{}: ROS 2: {} poses accepted; dropped: {} non-finite, {} bad quaternion, {} unknown name",
+        when, r.reports, r.dropped_nonfinite, r.dropped_bad_quaternion, r.dropped_unknown_name);
   }
 }
 

@@ -42,6 +42,18 @@ ReportCheck CheckReport(const std::array<double, 3>& pos, std::array<double, 4>&
   return ReportCheck::kAccepted;
 }
 
+const char* Ros2MessageName(Ros2Message message) {
+  switch (message) {
+    case Ros2Message::kPoseStamped:
+      return "geometry_msgs/msg/PoseStamped";
+    case Ros2Message::kRigidBodies:
+      return "mocap4r2_msgs/msg/RigidBodies";
+    case Ros2Message::kNamedPoseArray:
+      return "motion_capture_tracking_interfaces/msg/NamedPoseArray";
+  }
+  return "?";
+}
+
 std::vector<int> BridgeConfig::RobotIds() const {
   std::vector<int> ids;
   for (const auto& t : trackers)
@@ -120,8 +132,18 @@ TrackerConfig ParseTracker(const Reader& r, const YAML::Node& node, const std::s
   return t;
 }
 
+/// The DDS topic of the ROS 2 topic name `topic` (at `node`, field `field`); a name ROS 2 would
+/// refuse is a ConfigError.
+std::string DdsTopic(const Reader& r, const YAML::Node& node, const std::string& field,
+                     const std::string& topic) {
+  if (const std::string problem = dds::ros2::TopicNameProblem("", topic); !problem.empty()) {
+    r.Fail(node, field, Render(node), "must be a ROS 2 topic name, but it " + problem);
+  }
+  return dds::ros2::TopicName("", topic);
+}
+
 Ros2Config ParseRos2(const Reader& r, const YAML::Node& node, const std::string& field) {
-  r.Fields(node, field, {"domain", "reliability", "bodies"});
+  r.Fields(node, field, {"domain", "reliability", "message", "topic", "bodies"});
   Ros2Config c;
   if (const YAML::Node d = node["domain"]) {
     c.domain = r.DomainId(d, field + ".domain");
@@ -136,26 +158,54 @@ Ros2Config ParseRos2(const Reader& r, const YAML::Node& node, const std::string&
       r.Fail(rel, field + ".reliability", Render(rel), "must be best_effort or reliable");
     }
   }
-  std::map<std::string, std::string> topics;  // DDS topic -> field that lists it
-  ForEachBody(
-      r, node, field, "topic",
-      [&](const std::string& f, const YAML::Node& topic, const YAML::Node& robot) {
-        Ros2BodyConfig body;
-        body.topic = r.String(topic, f + ".topic");
-        if (const std::string problem = dds::ros2::TopicNameProblem("", body.topic);
-            !problem.empty()) {
-          r.Fail(topic, f + ".topic", Render(topic),
-                 "must be a ROS 2 topic name, but it " + problem);
-        }
-        body.dds_topic = dds::ros2::TopicName("", body.topic);
-        const auto [first, fresh] = topics.emplace(body.dds_topic, f + ".topic");
-        if (!fresh) {
-          r.Fail(topic, f + ".topic", body.topic,
-                 "is listed twice (also " + first->second + ": DDS topic " + body.dds_topic + ")");
-        }
-        body.robot = r.Int(robot, f + ".robot");
-        c.bodies.push_back(std::move(body));
-      });
+  if (const YAML::Node m = node["message"]) {
+    const Ros2Message kAll[] = {Ros2Message::kPoseStamped, Ros2Message::kRigidBodies,
+                                Ros2Message::kNamedPoseArray};
+    const std::string s =
+        r.OneOf(m, field + ".message",
+                {Ros2MessageName(kAll[0]), Ros2MessageName(kAll[1]), Ros2MessageName(kAll[2])});
+    for (Ros2Message k : kAll) {
+      if (s == Ros2MessageName(k)) c.message = k;
+    }
+  }
+  const bool by_name = c.message != Ros2Message::kPoseStamped;
+  if (const YAML::Node t = node["topic"]) {
+    if (!by_name) {
+      r.Fail(t, field + ".topic", Render(t),
+             "is for the message types that carry every body (mocap4r2_msgs/msg/RigidBodies, "
+             "motion_capture_tracking_interfaces/msg/NamedPoseArray); a PoseStamped body names "
+             "its topic in bodies[i].topic");
+    }
+    c.topic = r.String(t, field + ".topic");
+    c.dds_topic = DdsTopic(r, t, field + ".topic", c.topic);
+  } else if (by_name) {
+    // The topics those nodes publish on by default.
+    c.topic = c.message == Ros2Message::kRigidBodies ? "rigid_bodies" : "/poses";
+    c.dds_topic = dds::ros2::TopicName("", c.topic);
+  }
+  std::map<std::string, std::string> seen;  // DDS topic or body name -> field that lists it
+  ForEachBody(r, node, field, by_name ? "name" : "topic",
+              [&](const std::string& f, const YAML::Node& key, const YAML::Node& robot) {
+                Ros2BodyConfig body;
+                std::string unique;
+                if (by_name) {
+                  body.name = r.String(key, f + ".name");
+                  unique = body.name;
+                } else {
+                  body.topic = r.String(key, f + ".topic");
+                  body.dds_topic = DdsTopic(r, key, f + ".topic", body.topic);
+                  unique = body.dds_topic;
+                }
+                const std::string key_field = f + (by_name ? ".name" : ".topic");
+                const auto [first, fresh] = seen.emplace(unique, key_field);
+                if (!fresh) {
+                  r.Fail(key, key_field, Render(key),
+                         "is listed twice (also " + first->second +
+                             (by_name ? ")" : ": DDS topic " + body.dds_topic + ")"));
+                }
+                body.robot = r.Int(robot, f + ".robot");
+                c.bodies.push_back(std::move(body));
+              });
   return c;
 }
 
@@ -197,7 +247,7 @@ BridgeConfig Parse(const YAML::Node& root, const Reader& r) {
   BridgeConfig c;
   r.Fields(root, "",
            {"trackers", "ros2", "frame", "stale_after", "rate", "quaternion_tolerance",
-            "reconnect_max"});
+            "reconnect_max", "handshake_timeout"});
   if (!root["trackers"] && !root["ros2"]) {
     r.Fail(root, "trackers", "", "is required, or ros2 (at least one pose source)");
   }
@@ -247,6 +297,10 @@ BridgeConfig Parse(const YAML::Node& root, const Reader& r) {
   if (root["reconnect_max"]) {
     c.reconnect_max_s =
         r.InRange(root["reconnect_max"], "reconnect_max", kMinReconnectMaxS, kMaxReconnectMaxS);
+  }
+  if (root["handshake_timeout"]) {
+    c.handshake_timeout_s = r.InRange(root["handshake_timeout"], "handshake_timeout",
+                                      kMinHandshakeTimeoutS, kMaxHandshakeTimeoutS);
   }
   return c;
 }

@@ -239,6 +239,13 @@ TEST(BridgeConfig, FullFileAndDefaults) {
       LoadBridgeConfigText("trackers: [{address: A@h, bodies: [{sensor: 0, robot: 0}]}]", "d.yaml");
   EXPECT_DOUBLE_EQ(d.stale_after_s, 0.05);
   EXPECT_DOUBLE_EQ(d.rate_hz, 100);
+  EXPECT_DOUBLE_EQ(d.handshake_timeout_s, 3.0);
+  EXPECT_DOUBLE_EQ(
+      LoadBridgeConfigText("trackers: [{address: A@h, bodies: [{sensor: 0, robot: 0}]}]\n"
+                           "handshake_timeout: 0.5\n",
+                           "e.yaml")
+          .handshake_timeout_s,
+      0.5);
 }
 
 void ExpectError(const std::string& yaml, const std::string& needle) {
@@ -355,7 +362,8 @@ TEST(BridgeConfig, Ros2ErrorsNameFileLineFieldAndValue) {
               "ros2.bodies[1].topic = r/pose: is listed twice (also ros2.bodies[0].topic: DDS "
               "topic rt/r/pose)");
   ExpectError(t + "ros2: {qos: fast, bodies: [{topic: /r/pose, robot: 2}]}\n",
-              "bad.yaml:2:8: ros2.qos = fast: unknown field (known: domain, reliability, bodies)");
+              "bad.yaml:2:8: ros2.qos = fast: unknown field (known: domain, reliability, message, "
+              "topic, bodies)");
   ExpectError(t + "ros2: {bodies: [{topic: /r/pose, robot: 2, sensor: 0}]}\n",
               "ros2.bodies[0].sensor = 0: unknown field (known: topic, robot)");
   ExpectError(t + "ros2: {reliability: sometimes, bodies: [{topic: /r/pose, robot: 2}]}\n",
@@ -367,6 +375,60 @@ TEST(BridgeConfig, Ros2ErrorsNameFileLineFieldAndValue) {
   ExpectError(t + "ros2: {domain: 1}\n", "bad.yaml:2:7: ros2.bodies: is required");
   ExpectError(t + "ros2: {bodies: []}\n", "ros2.bodies = []: must be a non-empty sequence");
   ExpectError("stale_after: 0.1\n", "bad.yaml:1:1: trackers: is required, or ros2");
+}
+
+TEST(BridgeConfig, Ros2ArrayMessagesMapBodiesByNameOnOneTopic) {
+  const auto c = LoadBridgeConfigText(
+      "ros2:\n"
+      "  message: mocap4r2_msgs/msg/RigidBodies\n"
+      "  bodies: [{name: robot1, robot: 1}, {name: '2', robot: 2}]\n",
+      "c.yaml");
+  EXPECT_EQ(c.ros2.message, Ros2Message::kRigidBodies);
+  EXPECT_EQ(c.ros2.topic, "rigid_bodies");  // mocap4r2's default
+  EXPECT_EQ(c.ros2.dds_topic, "rt/rigid_bodies");
+  ASSERT_EQ(c.ros2.bodies.size(), 2u);
+  EXPECT_EQ(c.ros2.bodies[0].name, "robot1");
+  EXPECT_EQ(c.ros2.bodies[1].name, "2");  // OptiTrack drivers name bodies by their number
+  EXPECT_TRUE(c.ros2.bodies[1].topic.empty());
+  EXPECT_EQ(c.RobotIds(), (std::vector<int>{1, 2}));
+  const auto d = LoadBridgeConfigText(
+      "ros2: {message: motion_capture_tracking_interfaces/msg/NamedPoseArray,\n"
+      "       bodies: [{name: cf1, robot: 1}]}\n",
+      "d.yaml");
+  EXPECT_EQ(d.ros2.message, Ros2Message::kNamedPoseArray);
+  EXPECT_EQ(d.ros2.dds_topic, "rt/poses");  // motion_capture_tracking's default
+  const auto e = LoadBridgeConfigText(
+      "ros2: {message: motion_capture_tracking_interfaces/msg/NamedPoseArray, topic: lab/poses,\n"
+      "       bodies: [{name: cf1, robot: 1}]}\n",
+      "e.yaml");
+  EXPECT_EQ(e.ros2.topic, "lab/poses");
+  EXPECT_EQ(e.ros2.dds_topic, "rt/lab/poses");
+  const auto f = LoadBridgeConfigText(
+      "ros2: {message: geometry_msgs/msg/PoseStamped, bodies: [{topic: /vrpn_mocap/r1/pose, "
+      "robot: 1}]}\n",
+      "f.yaml");
+  EXPECT_EQ(f.ros2.message, Ros2Message::kPoseStamped);
+  EXPECT_TRUE(f.ros2.topic.empty());
+  EXPECT_EQ(f.ros2.bodies[0].dds_topic, "rt/vrpn_mocap/r1/pose");
+}
+
+TEST(BridgeConfig, Ros2ArrayErrorsNameFileLineFieldAndValue) {
+  const std::string rb = "ros2:\n  message: mocap4r2_msgs/msg/RigidBodies\n";
+  ExpectError("ros2: {message: geometry_msgs/msg/Pose, bodies: [{topic: /r, robot: 1}]}\n",
+              "bad.yaml:1:17: ros2.message = geometry_msgs/msg/Pose: must be one of "
+              "geometry_msgs/msg/PoseStamped, mocap4r2_msgs/msg/RigidBodies, "
+              "motion_capture_tracking_interfaces/msg/NamedPoseArray");
+  ExpectError(rb + "  bodies: [{topic: /r/pose, robot: 1}]\n",
+              "bad.yaml:3:13: ros2.bodies[0].topic = /r/pose: unknown field (known: name, robot)");
+  ExpectError(rb + "  bodies: [{name: cf1, robot: 1}, {name: cf1, robot: 2}]\n",
+              "bad.yaml:3:42: ros2.bodies[1].name = cf1: is listed twice (also "
+              "ros2.bodies[0].name)");
+  ExpectError(rb + "  topic: /mocap/rigid-bodies\n  bodies: [{name: cf1, robot: 1}]\n",
+              "bad.yaml:3:10: ros2.topic = /mocap/rigid-bodies: must be a ROS 2 topic name");
+  ExpectError("ros2: {topic: /poses, bodies: [{topic: /r/pose, robot: 1}]}\n",
+              "bad.yaml:1:15: ros2.topic = /poses: is for the message types that carry every body");
+  ExpectError(rb + "  bodies: [{name: cf1, robot: 1}]\nhandshake_timeout: 0.01\n",
+              "bad.yaml:4:20: handshake_timeout = 0.01: must be from 0.1 to 60");
 }
 
 TEST(BodyTable, StaleAfterTheThresholdLastPoseKept) {

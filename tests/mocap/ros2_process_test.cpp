@@ -184,7 +184,7 @@ TEST(MocapRos2Process, PublishesMappedPosesAndMarksASilentBodyStale) {
   EXPECT_NE(log.find("NaN/inf value"), std::string::npos) << log;
   EXPECT_NE(log.find("quaternion far from unit length"), std::string::npos) << log;
   EXPECT_TRUE(std::regex_search(
-      log, std::regex("stopped: ROS 2: [0-9]+ samples accepted; dropped: [1-9][0-9]* non-finite, "
+      log, std::regex("stopped: ROS 2: [0-9]+ poses accepted; dropped: [1-9][0-9]* non-finite, "
                       "[1-9][0-9]* bad quaternion")))
       << log;
   EXPECT_EQ(log.find("VRPN"), std::string::npos) << log;

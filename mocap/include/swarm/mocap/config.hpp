@@ -2,7 +2,11 @@
 /// @file The motion-capture bridge's configuration: which tracker reports become which robot,
 /// and how the tracker's 3-D frame maps to the plane of motion. Two kinds of pose source, each
 /// optional but at least one present, both allowed at once (robot ids unique across all):
-/// VRPN trackers (`trackers:`) and ROS 2 geometry_msgs/msg/PoseStamped topics (`ros2:`).
+/// VRPN trackers (`trackers:`) and the pose messages of ROS 2 tracking nodes (`ros2:`): one
+/// geometry_msgs/msg/PoseStamped topic per body (vrpn_mocap, vrpn_client_ros), or one topic of
+/// mocap4r2_msgs/msg/RigidBodies (mocap4r2 drivers) or
+/// motion_capture_tracking_interfaces/msg/NamedPoseArray (motion_capture_tracking, Crazyswarm2)
+/// whose bodies are mapped by name.
 ///
 /// ```yaml
 /// trackers:                          # one entry per VRPN tracker (rigid body or body set)
@@ -12,15 +16,30 @@
 ///       - {sensor: 1, robot: 2}
 ///   - address: "Robot3@127.0.0.1"    # one rigid body per tracker (Motive, VICON): sensor 0
 ///     bodies: [{sensor: 0, robot: 3}]
-/// ros2:                              # PoseStamped from ROS 2 tracking nodes (vrpn_client_ros,
-///                                    # mocap4ros2, OptiTrack/VICON drivers), plain Cyclone DDS
+/// ros2:                              # poses from ROS 2 tracking nodes, plain Cyclone DDS
 ///   domain: 0                        # optional ROS_DOMAIN_ID of those nodes, 0..232; default:
 ///                                    # the bridge's --domain (one participant for both)
 ///   reliability: best_effort         # reader: best_effort (matches reliable and best-effort
 ///                                    # publishers, ROS's sensor-data profile) or reliable
+///   message: geometry_msgs/msg/PoseStamped   # optional, the default: one topic per body
 ///   bodies:                          # one topic per robot, each topic once
-///     - {topic: /vrpn_client_node/robot1/pose, robot: 1}   # DDS topic rt/vrpn_client_node/...
+///     - {topic: /vrpn_mocap/robot1/pose, robot: 1}   # vrpn_mocap; DDS topic rt/vrpn_mocap/...
 ///     - {topic: robot2/pose, robot: 2}   # a relative name is resolved in the root namespace
+/// ```
+/// or one topic that carries every body, mapped by name:
+/// ```yaml
+/// ros2:
+///   message: mocap4r2_msgs/msg/RigidBodies   # or motion_capture_tracking_interfaces/msg/
+///                                    # NamedPoseArray
+///   topic: rigid_bodies              # optional; default rigid_bodies (RigidBodies) or /poses
+///                                    # (NamedPoseArray), the names those nodes publish on
+///   bodies:                          # rigid_body_name / NamedPose.name -> robot id, names once
+///     - {name: robot1, robot: 1}
+///     - {name: robot2, robot: 2}
+/// ```
+/// A sample's entries with a name not in `bodies` are dropped and counted (dropped_unknown_name);
+/// a configured name missing from the samples goes stale as a silent VRPN body does.
+/// ```yaml
 /// frame:                             # optional; the defaults are shown
 ///   x_axis: x                        # tracker axis that is the plane's +x: x, y, z, -x, -y, -z
 ///   y_axis: y                        # tracker axis that is the plane's +y (perpendicular)
@@ -36,6 +55,9 @@
 /// quaternion_tolerance: 0.01         # reports with | |q| - 1 | above it are dropped, (0, 1]
 /// reconnect_max: 2.0                 # s, cap of the reconnect backoff (starts at 0.1 s),
 ///                                    # 0.1..60
+/// handshake_timeout: 3.0             # s a VRPN server may take from the TCP connect to its
+///                                    # cookie; longer is a failed attempt (retried with the
+///                                    # backoff), 0.1..60
 /// ```
 /// ROS 2 topic names follow ROS 2's rules, length included (dds/ros2.hpp). Why the numbers are
 /// bounded: the constants below.
@@ -78,6 +100,10 @@ inline constexpr double kMaxQuaternionTolerance = 1.0;
 /// reconnected at most a minute later.
 inline constexpr double kMinReconnectMaxS = 0.1;
 inline constexpr double kMaxReconnectMaxS = 60.0;
+/// handshake_timeout bounds, s: a VRPN server answers the cookie at once (loopback: well under a
+/// millisecond); 0.1 s leaves room for a loaded network, and a minute is the reconnect cap.
+inline constexpr double kMinHandshakeTimeoutS = 0.1;
+inline constexpr double kMaxHandshakeTimeoutS = 60.0;
 
 /// One signed tracker axis: index 0..2 and sign +-1.
 struct Axis {
@@ -119,20 +145,37 @@ struct TrackerConfig {
   std::vector<BodyConfig> bodies;
 };
 
-/// One ROS 2 PoseStamped topic and the robot it tracks.
+/// One ROS 2 body: a PoseStamped topic, or a name in the samples of the section's one topic,
+/// and the robot it tracks.
 struct Ros2BodyConfig {
-  std::string topic;      ///< The ROS 2 name as written, e.g. "/vrpn_client_node/robot1/pose".
-  std::string dds_topic;  ///< Its DDS topic (dds::ros2::TopicName), "rt/vrpn_client_node/...".
+  /// PoseStamped: the ROS 2 name as written, e.g. "/vrpn_mocap/robot1/pose"; otherwise empty.
+  std::string topic;
+  std::string dds_topic;  ///< Its DDS topic (dds::ros2::TopicName), "rt/vrpn_mocap/..."; or empty.
+  std::string name;       ///< RigidBodies / NamedPoseArray: the body's name; otherwise empty.
   int robot = 0;
 };
 
 /// Reliability of the ROS 2 source's readers.
 enum class Ros2Reliability { kBestEffort, kReliable };
 
+/// The ROS 2 message the source reads.
+enum class Ros2Message {
+  kPoseStamped,     ///< geometry_msgs/msg/PoseStamped, one topic per body.
+  kRigidBodies,     ///< mocap4r2_msgs/msg/RigidBodies, one topic, bodies by rigid_body_name.
+  kNamedPoseArray,  ///< motion_capture_tracking_interfaces/msg/NamedPoseArray, by name.
+};
+
+/// The ROS 2 type name of `message` ("mocap4r2_msgs/msg/RigidBodies"), as the config spells it.
+const char* Ros2MessageName(Ros2Message message);
+
 struct Ros2Config {
   /// ROS_DOMAIN_ID of the tracking nodes; nullopt: the bridge's own DDS domain.
   std::optional<int> domain;
   Ros2Reliability reliability = Ros2Reliability::kBestEffort;
+  Ros2Message message = Ros2Message::kPoseStamped;
+  /// RigidBodies / NamedPoseArray: the one topic (ROS 2 name as written, or its default) and its
+  /// DDS topic; empty for PoseStamped.
+  std::string topic, dds_topic;
   std::vector<Ros2BodyConfig> bodies;  ///< Empty: no ROS 2 source.
 };
 
@@ -144,6 +187,7 @@ struct BridgeConfig {
   double rate_hz = 100.0;
   double quaternion_tolerance = 0.01;
   double reconnect_max_s = 2.0;
+  double handshake_timeout_s = 3.0;
   /// Every configured robot id, ascending (the PoseFrame's entries).
   std::vector<int> RobotIds() const;
 };
