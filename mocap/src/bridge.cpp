@@ -52,8 +52,9 @@ Bridge::Bridge(BridgeConfig config, Publish publish, const dds::Participant* ros
   std::map<std::pair<std::string, int>, std::vector<TrackerConfig>> servers;
   for (const auto& t : config_.trackers) servers[{t.host, t.port}].push_back(t);
   for (const auto& [endpoint, trackers] : servers) {
-    connections_.push_back(std::make_unique<VrpnConnection>(
-        trackers, config_.frame, config_.quaternion_tolerance, config_.reconnect_max_s));
+    connections_.push_back(
+        std::make_unique<VrpnConnection>(trackers, config_.frame, config_.quaternion_tolerance,
+                                         config_.reconnect_max_s, config_.handshake_timeout_s));
   }
   if (!config_.ros2.bodies.empty()) {
     if (ros2_participant == nullptr) {
@@ -121,10 +122,8 @@ void Bridge::Run(const std::function<bool()>& stop) {
     fds.clear();
     owners.clear();
     for (auto& c : connections_) {
-      if (c->idle()) {
-        wake = std::min(wake, c->next_attempt_ns());
-        continue;
-      }
+      wake = std::min(wake, c->next_step_ns());
+      if (c->idle()) continue;
       fds.push_back(c->PollEntry());
       owners.push_back(c.get());
     }

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstring>
 #include <utility>
+#include <vector>
 
 #include "swarm/mocap/config.hpp"
 
@@ -154,6 +155,13 @@ Session::Session(std::map<std::string, std::map<int, int>> bodies, double quater
 void Session::Reset() {
   senders_.clear();
   types_.clear();
+  seen_.clear();
+}
+
+std::vector<std::string> Session::SenderNames() const {
+  std::vector<std::string> names;
+  for (const auto& [id, name] : senders_) names.push_back(name);
+  return names;
 }
 
 std::optional<BodyReport> Session::Handle(const Message& m) {
@@ -177,14 +185,15 @@ std::optional<BodyReport> Session::Handle(const Message& m) {
     return std::nullopt;
   }
   const auto sender = senders_.find(m.sender);
+  const TrackerSensor key{
+      sender == senders_.end() ? "#" + std::to_string(m.sender) : sender->second, report->sensor};
+  if (seen_.size() < kMaxSeen || seen_.count(key) != 0) ++seen_[key];
   const auto tracker = sender == senders_.end() ? bodies_.end() : bodies_.find(sender->second);
-  if (tracker == bodies_.end()) {
+  const auto body = tracker == bodies_.end() ? std::map<int, int>::const_iterator()
+                                             : tracker->second.find(report->sensor);
+  if (tracker == bodies_.end() || body == tracker->second.end()) {
     ++counters_.dropped_unknown_sensor;
-    return std::nullopt;
-  }
-  const auto body = tracker->second.find(report->sensor);
-  if (body == tracker->second.end()) {
-    ++counters_.dropped_unknown_sensor;
+    last_unknown_ = key;
     return std::nullopt;
   }
   switch (CheckReport(report->pos, report->quat, tolerance_)) {

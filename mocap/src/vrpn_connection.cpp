@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include "swarm/runtime/clock.hpp"
@@ -20,6 +21,7 @@ namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 constexpr std::int64_t kInitialBackoff = 100 * kMs;
+constexpr std::int64_t kSilentBodyNs = static_cast<std::int64_t>(kSilentBodyS * 1e9);
 
 std::string Errno(int e) { return std::strerror(e); }
 
@@ -36,27 +38,108 @@ std::string Label(const std::vector<TrackerConfig>& trackers) {
   return trackers.front().host + ":" + std::to_string(trackers.front().port);
 }
 
+/// What a peer sent instead of a VRPN cookie, printable and quoted: "HTTP/1.1 400 Bad Requ".
+std::string Printable(const std::string& bytes) {
+  std::string out = "\"";
+  for (const char c : bytes) {
+    if (c == '\0') break;
+    out += (c >= 0x20 && c < 0x7f) ? std::string(1, c) : "\\x" + fmt::format("{:02x}", c & 0xff);
+  }
+  return out + "\"";
+}
+
+std::string Join(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
+  return s.empty() ? "none" : s;
+}
+
 }  // namespace
 
 VrpnConnection::VrpnConnection(const std::vector<TrackerConfig>& trackers,
                                const FrameMapping& frame, double quaternion_tolerance,
-                               double reconnect_max_s)
+                               double reconnect_max_s, double handshake_timeout_s)
     : host_(trackers.front().host),
       port_(trackers.front().port),
       label_(Label(trackers)),
       frame_(frame),
       reconnect_max_s_(reconnect_max_s),
+      handshake_timeout_ns_(static_cast<std::int64_t>(handshake_timeout_s * 1e9)),
       session_(SensorMap(trackers), quaternion_tolerance),
       drops_(label_),
-      backoff_ns_(kInitialBackoff) {
+      backoff_ns_(kInitialBackoff),
+      repeats_(static_cast<std::int64_t>(kRepeatWarningS * 1e9)) {
   for (const auto& t : trackers) {
     trackers_.push_back(t.name);
-    for (const auto& b : t.bodies) robots_.push_back(b.robot);
+    for (const auto& b : t.bodies) {
+      robots_.push_back(b.robot);
+      bodies_.push_back({{t.name, b.sensor}, b.robot});
+    }
   }
 }
 
 void VrpnConnection::Step(std::int64_t now) {
-  if (state_ == State::kIdle && now >= next_attempt_ns_) Connect(now);
+  if (state_ == State::kIdle && now >= next_attempt_ns_) {
+    Connect(now);
+  } else if ((state_ == State::kConnecting || state_ == State::kCookie) &&
+             now - attempt_started_ns_ >= handshake_timeout_ns_) {
+    Fail(fmt::format("no answer to the VRPN handshake within {} s (a TCP server that is not "
+                     "VRPN, e.g. HTTP, or one that hangs){}",
+                     handshake_timeout_ns_ / 1e9,
+                     state_ == State::kCookie ? "" : "; the TCP connect itself did not complete"),
+         now);
+  } else if (state_ == State::kConnected && !silent_checked_ &&
+             now - connected_ns_ >= kSilentBodyNs) {
+    WarnSilentBodies();
+  }
+}
+
+std::int64_t VrpnConnection::next_step_ns() const {
+  switch (state_) {
+    case State::kIdle:
+      return next_attempt_ns_;
+    case State::kConnecting:
+    case State::kCookie:
+      return attempt_started_ns_ + handshake_timeout_ns_;
+    case State::kConnected:
+      break;
+  }
+  return silent_checked_ ? std::numeric_limits<std::int64_t>::max() : connected_ns_ + kSilentBodyNs;
+}
+
+void VrpnConnection::WarnSilentBodies() {
+  silent_checked_ = true;
+  const std::vector<std::string> senders = session_.SenderNames();
+  for (const auto& [key, robot] : bodies_) {
+    const auto& [tracker, sensor] = key;
+    if (session_.seen().count(key) != 0) continue;
+    silent_.insert(robot);
+    if (std::find(senders.begin(), senders.end(), tracker) == senders.end()) {
+      spdlog::warn(
+          "tracker server {} has no tracker named '{}' (its trackers: {}): robot {} (sensor {}) "
+          "never reports; check the name in the config's address",
+          label_, tracker, Join(senders), robot, sensor);
+      continue;
+    }
+    std::vector<std::string> reported;
+    for (const auto& [seen, n] : session_.seen()) {
+      if (seen.first == tracker) reported.push_back(std::to_string(seen.second));
+    }
+    spdlog::warn(
+        "tracker '{}' on {}: sensor {} (robot {}) has sent no report {} s after connecting (the "
+        "tracker reports sensors: {}); the body is not tracked or its sensor number is wrong",
+        tracker, label_, sensor, robot, kSilentBodyS, Join(reported));
+  }
+}
+
+void VrpnConnection::NoteUnknown(std::int64_t now) {
+  const auto& [tracker, sensor] = session_.last_unknown();
+  const bool configured = std::find(trackers_.begin(), trackers_.end(), tracker) != trackers_.end();
+  drops_.Note(configured ? fmt::format("unknown sensor {} of tracker '{}'", sensor, tracker)
+                         : fmt::format("unknown sensor {} of tracker '{}' (a tracker not in the "
+                                       "config; configured here: {})",
+                                       sensor, tracker, Join(trackers_)),
+              now);
 }
 
 pollfd VrpnConnection::PollEntry() const {
@@ -97,6 +180,8 @@ void VrpnConnection::Close() {
 
 void VrpnConnection::Connect(std::int64_t now) {
   Close();
+  ++attempts_;
+  attempt_started_ns_ = now;
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_port = htons(static_cast<std::uint16_t>(port_));
@@ -185,15 +270,18 @@ bool VrpnConnection::FinishHandshake(BodyTable& bodies, std::int64_t now) {
   const std::string problem =
       vrpn::CheckCookie(reinterpret_cast<const std::uint8_t*>(cookie_.data()), cookie_.size());
   if (!problem.empty()) {
-    Fail(problem, now);
+    Fail(problem + ": it sent " + Printable(cookie_), now);
     return false;
   }
   state_ = State::kConnected;
   spdlog::info("connected to tracker server {} ({}){}", label_, std::string(cookie_.c_str()),
                ever_connected_ ? ", reconnected" : "");
   ever_connected_ = true;
-  warned_unreachable_ = false;
+  last_failure_.clear();
   backoff_ns_ = kInitialBackoff;
+  connected_ns_ = now;
+  silent_checked_ = false;
+  silent_.clear();
   // Describe what we listen to, as a mainline client does (ids are ours).
   for (std::size_t i = 0; i < trackers_.size(); ++i) {
     const auto d = vrpn::EncodeDescription(true, static_cast<std::int32_t>(i), trackers_[i]);
@@ -222,6 +310,9 @@ void VrpnConnection::Consume(BodyTable& bodies, std::int64_t now) {
     const vrpn::Counters before = session_.counters();
     const auto report = session_.Handle(m);
     if (report) {
+      if (silent_.erase(report->robot) != 0) {
+        spdlog::info("tracker server {}: robot {} reports now", label_, report->robot);
+      }
       const Pose2 pose = frame_.Map(report->report.pos, report->report.quat);
       bodies.Update(report->robot, pose, TrackerStampNs(report->time_sec, report->time_usec, wall),
                     now);
@@ -232,36 +323,46 @@ void VrpnConnection::Consume(BodyTable& bodies, std::int64_t now) {
                                      after.dropped_nonfinite - before.dropped_nonfinite,
                                      after.dropped_bad_quaternion - before.dropped_bad_quaternion,
                                      after.dropped_unknown_sensor - before.dropped_unknown_sensor};
-    static const char* const kWhat[4] = {
-        "malformed message", internal::DropReason(ReportCheck::kNonFinite),
-        internal::DropReason(ReportCheck::kBadQuaternion), "unknown sensor"};
-    for (int k = 0; k < 4; ++k) {
+    static const char* const kWhat[3] = {"malformed message",
+                                         internal::DropReason(ReportCheck::kNonFinite),
+                                         internal::DropReason(ReportCheck::kBadQuaternion)};
+    for (int k = 0; k < 3; ++k) {
       if (deltas[k] != 0) drops_.Note(kWhat[k], now);
     }
+    if (deltas[3] != 0) NoteUnknown(now);
   }
 }
 
 void VrpnConnection::Drop(const std::string& reason, BodyTable& bodies, std::int64_t now) {
-  const bool was_connected = state_ == State::kConnected;
+  if (state_ != State::kConnected) {
+    // During the handshake (e.g. a server that closes on our cookie): a failed attempt, with
+    // its backoff, not a quick reconnect.
+    Fail(reason + " during the VRPN handshake", now);
+    return;
+  }
   Close();
   for (int id : robots_) bodies.MarkStale(id);
   backoff_ns_ = kInitialBackoff;
   next_attempt_ns_ = now + backoff_ns_;
-  if (was_connected) {
-    spdlog::warn("tracker server {} went away: {}; its {} bodies are marked stale; reconnecting",
-                 label_, reason, robots_.size());
-  } else {
-    spdlog::warn("tracker server {}: {}; retrying", label_, reason);
-  }
+  spdlog::warn("tracker server {} went away: {}; its {} bodies are marked stale; reconnecting",
+               label_, reason, robots_.size());
 }
 
 void VrpnConnection::Fail(const std::string& reason, std::int64_t now) {
   Close();
+  ++failures_;
   next_attempt_ns_ = now + backoff_ns_;
-  if (!warned_unreachable_) {
+  if (reason != last_failure_) {
+    // A new reason: the operator must see it, whatever came before.
     spdlog::warn("cannot reach tracker server {}: {}; retrying with backoff (up to {} s)", label_,
                  reason, reconnect_max_s_);
-    warned_unreachable_ = true;
+    last_failure_ = reason;
+    repeats_ = runtime::RateLimited(static_cast<std::int64_t>(kRepeatWarningS * 1e9));
+    repeats_.Count(now);
+  } else if (const std::uint64_t n = repeats_.Count(now); n > 0) {
+    spdlog::warn(
+        "tracker server {}: still {} ({} failed attempts since the last warning); retrying", label_,
+        reason, n);
   } else {
     spdlog::debug("tracker server {}: {}; next attempt in {} ms", label_, reason,
                   backoff_ns_ / kMs);

@@ -168,4 +168,71 @@ class TestVrpnServer {
   std::string client_cookie_;
 };
 
+/// A TCP server on loopback that is not a VRPN server: it accepts, reads what each client
+/// sends and either stays silent (a frozen server, an HTTP server waiting for a request) or
+/// answers every client with `reply` (an HTTP server's error page) and keeps the connection
+/// open. Driven by the test: Serve() does what is pending, without blocking.
+class NotVrpnServer {
+ public:
+  /// Listens on 127.0.0.1:`port` (0: any free port).
+  explicit NotVrpnServer(std::string reply = "", int port = 0) : reply_(std::move(reply)) {
+    listen_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+    if (listen_ < 0) throw std::runtime_error("socket");
+    const int one = 1;
+    setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    if (::bind(listen_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+        ::listen(listen_, 8) != 0) {
+      throw std::runtime_error(std::string("bind/listen: ") + std::strerror(errno));
+    }
+    socklen_t len = sizeof addr;
+    getsockname(listen_, reinterpret_cast<sockaddr*>(&addr), &len);
+    port_ = ntohs(addr.sin_port);
+  }
+  ~NotVrpnServer() {
+    for (int c : clients_) ::close(c);
+    ::close(listen_);
+  }
+  NotVrpnServer(const NotVrpnServer&) = delete;
+  NotVrpnServer& operator=(const NotVrpnServer&) = delete;
+
+  int port() const { return port_; }
+  /// Accepts pending clients (answering each with the reply) and reads what they sent.
+  void Serve() {
+    for (;;) {
+      const int c = ::accept4(listen_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (c < 0) break;
+      clients_.push_back(c);
+      if (!reply_.empty()) ::send(c, reply_.data(), reply_.size(), MSG_NOSIGNAL);
+    }
+    char buf[4096];
+    for (int c : clients_) {
+      ssize_t n = 0;
+      while ((n = ::recv(c, buf, sizeof buf, 0)) > 0) received_.append(buf, std::size_t(n));
+    }
+  }
+  /// Serves until `bytes` bytes were received in all or 2 s passed (a bound only).
+  bool ServeUntilReceived(std::size_t bytes) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (received_.size() < bytes && std::chrono::steady_clock::now() < deadline) {
+      Serve();
+      ::usleep(1000);
+    }
+    return received_.size() >= bytes;
+  }
+  std::size_t clients() const { return clients_.size(); }
+  /// Everything the clients sent, in order of arrival per client.
+  const std::string& received() const { return received_; }
+
+ private:
+  std::string reply_;
+  int listen_ = -1;
+  int port_ = 0;
+  std::vector<int> clients_;
+  std::string received_;
+};
+
 }  // namespace swarm::testing

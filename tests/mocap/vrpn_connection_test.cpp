@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <thread>
@@ -153,20 +154,34 @@ class LogCapture {
   std::shared_ptr<spdlog::logger> previous_;
 };
 
+/// How often `needle` occurs in `text`.
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
+/// The tracker `name` on 127.0.0.1:`port` with `bodies`.
+TrackerConfig Tracker(const std::string& name, int port, std::vector<BodyConfig> bodies) {
+  return TrackerConfig{name + "@127.0.0.1:" + std::to_string(port), name, "127.0.0.1", port,
+                       std::move(bodies)};
+}
+
 class VrpnConnectionTest : public ::testing::Test {
  protected:
   static constexpr int kRobot = 7;
+  static constexpr double kHandshakeTimeoutS = 2.0;
 
-  VrpnConnectionTest()
-      : connection_({Tracker()}, FrameMapping{}, 0.01, 0.5), bodies_({kRobot}, 50 * kMs) {}
-
-  TrackerConfig Tracker() const {
-    return TrackerConfig{"Tracker0@127.0.0.1:" + std::to_string(server_.port()),
-                         "Tracker0",
-                         "127.0.0.1",
-                         server_.port(),
-                         {BodyConfig{0, kRobot}}};
-  }
+  /// `trackers(port)`: the config's trackers on the scripted server's port; by default
+  /// Tracker0 sensor 0 as robot kRobot.
+  explicit VrpnConnectionTest(
+      const std::function<std::vector<TrackerConfig>(int)>& trackers =
+          [](int port) {
+            return std::vector{Tracker("Tracker0", port, {BodyConfig{0, kRobot}})};
+          },
+      std::vector<int> robots = {kRobot})
+      : connection_(trackers(server_.port()), FrameMapping{}, 0.01, 0.5, kHandshakeTimeoutS),
+        bodies_(std::move(robots), 50 * kMs) {}
 
   /// Polls the connection's socket and hands it what poll() says, until `done` or 2 s (real
   /// time, a bound only) or the connection goes idle.
@@ -259,6 +274,197 @@ TEST_F(VrpnConnectionTest, AClosedStreamMarksTheBodiesStaleAndRetries) {
                              "marked stale; reconnecting"),
             std::string::npos)
       << log_.text();
+}
+
+}  // namespace
+}  // namespace swarm::mocap
+
+namespace swarm::mocap {
+namespace {
+
+// Tracker1 is not on the server at all, and Tracker0's sensor 2 never reports: each is named at
+// warning level, with what the server does have, once a connection, kSilentBodyS after the
+// handshake (not before); reports of trackers and sensors not in the config name them.
+class VrpnConnectionSilentBodiesTest : public VrpnConnectionTest {
+ protected:
+  VrpnConnectionSilentBodiesTest()
+      : VrpnConnectionTest(
+            [](int port) {
+              return std::vector{Tracker("Tracker0", port, {BodyConfig{0, 7}, BodyConfig{2, 9}}),
+                                 Tracker("Tracker1", port, {BodyConfig{0, 8}})};
+            },
+            {7, 8, 9}) {}
+};
+
+TEST_F(VrpnConnectionSilentBodiesTest, TrackersAndSensorsThatNeverReportAreNamedAtWarning) {
+  ASSERT_TRUE(ConnectAndHandshake()) << log_.text();
+  const std::int64_t connected = now_;
+  server_.SendPose(0, {1.0, 2.0, 0.0}, {0, 0, 0, 1});  // robot 7
+  server_.SendPose(5, {1.0, 2.0, 0.0}, {0, 0, 0, 1});  // sensor not configured
+  server_.SendPose(0, {1.0, 2.0, 0.0}, {0, 0, 0, 1}, 0, 0,
+                   TestVrpnServer::kOtherSender);  // tracker not configured
+  ASSERT_TRUE(PumpUntil([&] {
+    return connection_.counters().reports + connection_.counters().dropped_unknown_sensor == 3;
+  })) << log_.text();
+  EXPECT_EQ(connection_.counters().dropped_unknown_sensor, 2u);
+  std::string log = log_.text();
+  EXPECT_EQ(Count(log, "[warning] " + connection_.label() +
+                           ": dropped a report: unknown sensor 5 of tracker 'Tracker0' (counted"),
+            1u)
+      << log;
+  EXPECT_EQ(Count(log, "[warning] " + connection_.label() +
+                           ": dropped a report: unknown sensor 0 of tracker 'Other0' (a tracker "
+                           "not in the config; configured here: Tracker0, Tracker1)"),
+            1u)
+      << log;
+
+  // Not before kSilentBodyS after the handshake.
+  const std::int64_t grace = static_cast<std::int64_t>(kSilentBodyS * 1e9);
+  EXPECT_EQ(connection_.next_step_ns(), connected + grace);
+  now_ = connected + grace - 1;
+  connection_.Step(now_);
+  EXPECT_EQ(log_.text().find("never reports"), std::string::npos) << log_.text();
+  now_ = connected + grace;
+  connection_.Step(now_);
+  connection_.Step(now_ + grace);  // once a connection
+  log = log_.text();
+  const std::string no_tracker = "[warning] tracker server " + connection_.label() +
+                                 " has no tracker named 'Tracker1' (its trackers: VRPN Control, "
+                                 "Tracker0, Other0): robot 8 (sensor 0) never reports";
+  const std::string no_sensor = "[warning] tracker 'Tracker0' on " + connection_.label() +
+                                ": sensor 2 (robot 9) has sent no report 1 s after connecting "
+                                "(the tracker reports sensors: 0, 5)";
+  EXPECT_EQ(Count(log, no_tracker), 1u) << log;
+  EXPECT_EQ(Count(log, no_sensor), 1u) << log;
+  EXPECT_EQ(Count(log, "robot 7"), 0u) << "robot 7 reports: " << log;
+  EXPECT_EQ(connection_.next_step_ns(), std::numeric_limits<std::int64_t>::max());
+
+  // Sensor 2 shows up after all: said once, at info.
+  server_.SendPose(2, {3.0, 2.0, 0.0}, {0, 0, 0, 1});
+  ASSERT_TRUE(PumpUntil([&] { return connection_.counters().reports == 2; })) << log_.text();
+  EXPECT_EQ(
+      Count(log_.text(), "[info] tracker server " + connection_.label() + ": robot 9 reports now"),
+      1u)
+      << log_.text();
+
+  // A new connection checks again.
+  server_.DropClient();
+  ASSERT_TRUE(PumpUntil([&] { return connection_.idle(); }));
+  now_ += 100 * kMs;
+  ASSERT_TRUE(ConnectAndHandshake()) << log_.text();
+  server_.SendPose(0, {1.0, 2.0, 0.0}, {0, 0, 0, 1});  // after the descriptions: all read
+  ASSERT_TRUE(PumpUntil([&] { return connection_.counters().reports == 3; })) << log_.text();
+  now_ += grace;
+  connection_.Step(now_);
+  EXPECT_EQ(Count(log_.text(), no_tracker), 2u) << log_.text();
+  EXPECT_EQ(Count(log_.text(), "robot 9) has sent no report"), 2u) << log_.text();
+  EXPECT_EQ(Count(log_.text(), "robot 7"), 0u) << log_.text();
+}
+
+// A TCP server that accepts and reads our cookie but never answers: each attempt ends
+// handshake_timeout after it began (not before), at warning the first time and at debug while
+// the reason stays the same, and the retries follow the backoff (0.1, 0.2, 0.4 s).
+TEST_F(VrpnConnectionTest, AServerThatNeverAnswersTheHandshakeTimesOutAndRetries) {
+  spdlog::default_logger()->set_level(spdlog::level::debug);
+  testing::NotVrpnServer silent;
+  VrpnConnection connection({Tracker("Tracker0", silent.port(), {BodyConfig{0, kRobot}})},
+                            FrameMapping{}, 0.01, 2.0, kHandshakeTimeoutS);
+  const std::int64_t timeout = static_cast<std::int64_t>(kHandshakeTimeoutS * 1e9);
+  const std::string label = connection.label();
+  std::vector<std::int64_t> retry_after;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    connection.Step(now_);
+    ASSERT_EQ(connection.attempts(), std::uint64_t(attempt));
+    ASSERT_FALSE(connection.idle());
+    const std::int64_t started = now_;
+    // Until the cookie is out; the server reads it and stays silent.
+    for (int i = 0; i < 200 && (connection.PollEntry().events & POLLOUT) != 0; ++i) {
+      pollfd p = connection.PollEntry();
+      if (::poll(&p, 1, 10) > 0) connection.OnEvents(p.revents, bodies_, now_);
+    }
+    ASSERT_TRUE(silent.ServeUntilReceived(attempt * vrpn::kCookieSize));
+    pollfd p = connection.PollEntry();
+    EXPECT_EQ(::poll(&p, 1, 20), 0) << "the server sent nothing";
+    EXPECT_EQ(connection.next_step_ns(), started + timeout);
+    now_ = started + timeout - 1;
+    connection.Step(now_);
+    EXPECT_FALSE(connection.idle()) << "not before handshake_timeout";
+    now_ = started + timeout;
+    connection.Step(now_);
+    ASSERT_TRUE(connection.idle());
+    EXPECT_EQ(connection.failures(), std::uint64_t(attempt));
+    retry_after.push_back(connection.next_attempt_ns() - now_);
+    now_ = connection.next_attempt_ns();
+  }
+  EXPECT_EQ(retry_after, (std::vector<std::int64_t>{100 * kMs, 200 * kMs, 400 * kMs}));
+  EXPECT_EQ(silent.clients(), 3u);
+  EXPECT_EQ(silent.received(), vrpn::MakeCookie() + vrpn::MakeCookie() + vrpn::MakeCookie());
+  const std::string log = log_.text();
+  const std::string why = "no answer to the VRPN handshake within 2 s";
+  EXPECT_EQ(Count(log, "[warning] cannot reach tracker server " + label + ": " + why), 1u) << log;
+  EXPECT_EQ(Count(log, "[debug] tracker server " + label + ": " + why), 2u) << log;
+}
+
+// The reason changes from attempt to attempt: refused, then an HTTP server on the port (bad
+// magic, twice), refused again, then the VRPN server. Every change is a warning, in order; the
+// repeat is debug; the attempts follow the backoff, which the connection resets.
+TEST_F(VrpnConnectionTest, EveryChangeOfWhyAnAttemptFailsIsAWarning) {
+  spdlog::default_logger()->set_level(spdlog::level::debug);
+  const int port = server_.port();
+  server_.Close();  // nothing listens: refused
+  VrpnConnection connection({Tracker("Tracker0", port, {BodyConfig{0, kRobot}})}, FrameMapping{},
+                            0.01, 2.0, kHandshakeTimeoutS);
+  const auto attempt = [&](const std::function<void()>& serve) {
+    now_ = std::max(now_, connection.next_attempt_ns());
+    connection.Step(now_);
+    for (int i = 0; i < 200 && !connection.idle() && !connection.connected(); ++i) {
+      serve();
+      pollfd p = connection.PollEntry();
+      if (::poll(&p, 1, 10) > 0) connection.OnEvents(p.revents, bodies_, now_);
+    }
+  };
+  attempt([] {});
+  ASSERT_TRUE(connection.idle());
+  {
+    testing::NotVrpnServer http("HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n", port);
+    attempt([&] { http.Serve(); });
+    ASSERT_TRUE(connection.idle());
+    attempt([&] { http.Serve(); });
+    ASSERT_TRUE(connection.idle());
+    EXPECT_EQ(http.clients(), 2u);
+  }
+  attempt([] {});
+  ASSERT_TRUE(connection.idle());
+  EXPECT_EQ(connection.failures(), 4u);
+  server_.Reopen();
+  bool accepted = false;
+  std::thread vrpn([&] { accepted = server_.Accept(2s); });
+  attempt([] {});
+  vrpn.join();
+  EXPECT_TRUE(accepted);
+  EXPECT_TRUE(connection.connected()) << log_.text();
+  EXPECT_EQ(connection.attempts(), 5u);
+
+  const std::string log = log_.text();
+  const std::string label = connection.label();
+  const std::string refused =
+      "[warning] cannot reach tracker server " + label + ": " + std::strerror(ECONNREFUSED);
+  const std::string magic = "[warning] cannot reach tracker server " + label +
+                            ": not a VRPN server (bad magic): it sent \"HTTP/1.1 400 Bad Request\"";
+  const std::size_t first = log.find(refused);
+  const std::size_t second = log.find(magic);
+  const std::size_t third = log.find(refused, first + 1);
+  ASSERT_NE(first, std::string::npos) << log;
+  ASSERT_NE(second, std::string::npos) << log;
+  ASSERT_NE(third, std::string::npos) << log;
+  EXPECT_LT(first, second);
+  EXPECT_LT(second, third);
+  EXPECT_EQ(Count(log, refused), 2u) << log;
+  EXPECT_EQ(Count(log, magic), 1u) << log;
+  EXPECT_EQ(Count(log, "[debug] tracker server " + label + ": not a VRPN server (bad magic)"), 1u)
+      << log;
+  EXPECT_EQ(Count(log, "[warning]"), 3u) << log;
+  EXPECT_GT(log.find("connected to tracker server " + label), third) << log;
 }
 
 }  // namespace

@@ -26,6 +26,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace swarm::mocap::vrpn {
@@ -84,7 +85,10 @@ class StreamParser {
   /// (< 24 or > kMaxMessageLength); the stream cannot be resynchronised, the caller must drop
   /// the connection. kNeedMore: wait for more bytes.
   Status Next(Message& out);
-  void Reset() { buffer_.clear(); offset_ = 0; }
+  void Reset() {
+    buffer_.clear();
+    offset_ = 0;
+  }
   std::size_t buffered() const { return buffer_.size() - offset_; }
 
  private:
@@ -102,8 +106,7 @@ struct Counters {
   std::uint64_t framing_errors = 0;          ///< Impossible length field: connection dropped.
   std::uint64_t ignored = 0;                 ///< Other message types (ping, velocity, ...).
   std::uint64_t Dropped() const {
-    return dropped_malformed + dropped_nonfinite + dropped_bad_quaternion +
-           dropped_unknown_sensor;
+    return dropped_malformed + dropped_nonfinite + dropped_bad_quaternion + dropped_unknown_sensor;
   }
 };
 
@@ -115,11 +118,19 @@ struct BodyReport {
   std::int32_t time_usec = 0;
 };
 
+/// A tracker name and sensor number, as a report carries them.
+using TrackerSensor = std::pair<std::string, int>;
+
 /// What one connection's messages mean: maps the server's sender/type ids to names from its
 /// descriptions and turns Pos_Quat messages of configured (tracker, sensor) pairs into
-/// BodyReports. Everything else is dropped and counted. Reset() on every new connection.
+/// BodyReports. Everything else is dropped and counted. Reset() on every new connection (the
+/// counters stay; what the server described and sent is forgotten).
 class Session {
  public:
+  /// Most distinct (tracker, sensor) pairs seen() keeps per connection: a server cannot grow it
+  /// without bound.
+  static constexpr std::size_t kMaxSeen = 1024;
+
   /// bodies: tracker name -> (sensor -> robot id).
   Session(std::map<std::string, std::map<int, int>> bodies, double quaternion_tolerance);
   void Reset();
@@ -127,12 +138,21 @@ class Session {
   std::optional<BodyReport> Handle(const Message& message);
   Counters& counters() { return counters_; }
   const Counters& counters() const { return counters_; }
+  /// The sender names the server described since Reset, in the order of its ids.
+  std::vector<std::string> SenderNames() const;
+  /// Every (tracker, sensor) of a Pos_Quat report since Reset, configured or not, well-formed
+  /// or not (up to kMaxSeen pairs). A sender never described is the tracker "#ID".
+  const std::map<TrackerSensor, std::uint64_t>& seen() const { return seen_; }
+  /// The (tracker, sensor) of the last report dropped as an unknown sensor.
+  const TrackerSensor& last_unknown() const { return last_unknown_; }
 
  private:
   std::map<std::string, std::map<int, int>> bodies_;
   double tolerance_;
   std::map<std::int32_t, std::string> senders_;
   std::map<std::int32_t, std::string> types_;
+  std::map<TrackerSensor, std::uint64_t> seen_;
+  TrackerSensor last_unknown_;
   Counters counters_;
 };
 

@@ -9,10 +9,27 @@
 /// "cannot reach" with exponential backoff from 0.1 s up to reconnect_max; once connected it is
 /// "went away", its bodies are marked stale and the first retry is 0.1 s later. Sends are
 /// queued and continued when the socket is writable again, so a partial write loses nothing.
+///
+/// What is logged, and at which level (the issue: a bridge must say why nothing arrives):
+///  - A failed attempt (refused, unreachable, "not a VRPN server (bad magic)" with what the
+///    server sent, an incompatible version, the server closing during the handshake, no answer
+///    to the handshake within handshake_timeout) is a warning whenever its reason differs from
+///    the previous attempt's (refused -> bad magic -> refused is three warnings); the same
+///    reason again is debug, with a warning at most every kRepeatWarningS counting the attempts.
+///  - A TCP server that accepts and never answers the cookie (an HTTP server waiting for a
+///    request, a frozen process) is a failed attempt after handshake_timeout (config.hpp), then
+///    retried with the backoff.
+///  - kSilentBodyS after the handshake, every configured body that has sent no report is a
+///    warning naming the tracker, sensor and robot, and either the server's trackers (when it
+///    has no tracker of that name) or the sensors the tracker does report; once per connection,
+///    and an info line when such a body reports after all.
+///  - A report of a tracker or sensor not in the config: "dropped a report: unknown sensor S of
+///    tracker 'T'" at most once a second per tracker and sensor (counted).
 
 #include <poll.h>
 
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -21,8 +38,16 @@
 #include "swarm/mocap/drop_log.hpp"
 #include "swarm/mocap/socket.hpp"
 #include "swarm/mocap/vrpn.hpp"
+#include "swarm/runtime/rate_limited.hpp"
 
 namespace swarm::mocap {
+
+/// s after the handshake before a configured body that has not reported is warned about: a
+/// tracker streams at 100 Hz or more, so a second is a hundred missed reports, and the server
+/// has described its trackers long before.
+inline constexpr double kSilentBodyS = 1.0;
+/// s between warnings while attempts keep failing for the same reason.
+inline constexpr double kRepeatWarningS = 30.0;
 
 /// One server's connection, driven by its owner's poll() loop (Bridge::Run, or a test step by
 /// step): Step, then poll PollEntry(), then OnEvents with what poll() returned. Not copyable
@@ -30,13 +55,15 @@ namespace swarm::mocap {
 class VrpnConnection {
  public:
   /// `trackers`: the config's trackers on this server (host and port of the first). The first
-  /// attempt is due at once.
+  /// attempt is due at once. `handshake_timeout_s`: from the start of an attempt to the
+  /// server's complete cookie.
   VrpnConnection(const std::vector<TrackerConfig>& trackers, const FrameMapping& frame,
-                 double quaternion_tolerance, double reconnect_max_s);
+                 double quaternion_tolerance, double reconnect_max_s, double handshake_timeout_s);
   VrpnConnection(const VrpnConnection&) = delete;
   VrpnConnection& operator=(const VrpnConnection&) = delete;
 
-  /// Starts a connection attempt when idle and the retry is due at `now_mono_ns`.
+  /// Starts a connection attempt when idle and the retry is due at `now_mono_ns`; ends one
+  /// whose handshake is overdue; warns about bodies that have not reported (kSilentBodyS).
   void Step(std::int64_t now_mono_ns);
   /// What to poll() for: the socket and its events; fd -1 while idle (nothing to wait for
   /// until next_attempt_ns()).
@@ -50,6 +77,13 @@ class VrpnConnection {
   bool connected() const { return state_ == State::kConnected; }
   /// When the next attempt is due (monotonic ns), while idle.
   std::int64_t next_attempt_ns() const { return next_attempt_ns_; }
+  /// When Step has something to do next (monotonic ns): the next attempt while idle, the
+  /// handshake's deadline during it, the silent-body check once connected (INT64_MAX: nothing).
+  std::int64_t next_step_ns() const;
+  /// Connection attempts started so far.
+  std::uint64_t attempts() const { return attempts_; }
+  /// Attempts that failed before the handshake completed.
+  std::uint64_t failures() const { return failures_; }
   /// "host:port", as every message names the server.
   const std::string& label() const { return label_; }
   /// The tracker (sender) names read on this server, in config order.
@@ -74,14 +108,20 @@ class VrpnConnection {
   /// No connection came about: retry with backoff.
   void Fail(const std::string& reason, std::int64_t now);
   void Close();
+  /// The configured bodies without a report kSilentBodyS after the handshake: one warning each.
+  void WarnSilentBodies();
+  /// A report of a (tracker, sensor) that was not configured: names it (rate-limited).
+  void NoteUnknown(std::int64_t now);
 
   std::string host_;
   int port_;
   std::string label_;
   std::vector<std::string> trackers_;
   std::vector<int> robots_;
+  std::vector<std::pair<vrpn::TrackerSensor, int>> bodies_;  ///< (tracker, sensor) -> robot
   FrameMapping frame_;
   double reconnect_max_s_;
+  std::int64_t handshake_timeout_ns_;
   vrpn::Session session_;
   vrpn::StreamParser parser_;
   internal::DropLog drops_;
@@ -91,8 +131,15 @@ class VrpnConnection {
   std::vector<std::uint8_t> outbox_;  ///< Queued bytes the socket has not taken yet.
   std::int64_t backoff_ns_;
   std::int64_t next_attempt_ns_ = 0;
+  std::int64_t attempt_started_ns_ = 0;
+  std::int64_t connected_ns_ = 0;
   bool ever_connected_ = false;
-  bool warned_unreachable_ = false;
+  bool silent_checked_ = false;   ///< WarnSilentBodies ran on this connection.
+  std::set<int> silent_;          ///< Robots warned about as silent, not yet reported.
+  std::string last_failure_;      ///< Reason of the previous failed attempt ("": none).
+  runtime::RateLimited repeats_;  ///< Attempts failing for last_failure_ again.
+  std::uint64_t attempts_ = 0;
+  std::uint64_t failures_ = 0;
 };
 
 }  // namespace swarm::mocap
