@@ -2,8 +2,11 @@
 // publishes as ROS 2 tracking nodes do (rt/... names, rclcpp's default QoS), and the test reads
 // swarm/pose back. A ROS 2-only config (no TCP connection at all), a config mixing a VRPN
 // tracker with ROS 2 bodies on the tracking nodes' own DDS domain, and a bad config.
-// DDS domains 203 (ROS 2 only), 204 + 205 (mixed: the run's domain, the tracking nodes');
-// the bad-config test exits before it opens any. Loopback only.
+// The same for the types that carry every body by name: mocap4r2_msgs/msg/RigidBodies on
+// rigid_bodies and motion_capture_tracking_interfaces/msg/NamedPoseArray on /poses.
+// DDS domains 203 (ROS 2 only), 204 + 205 (mixed: the run's domain, the tracking nodes'),
+// 209 (RigidBodies), 219 (NamedPoseArray); the bad-config test exits before it opens any.
+// Loopback only.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -21,6 +24,7 @@
 #include "mocap_test.hpp"
 #include "ros2_tracking_node.hpp"
 #include "swarm/dds/dds.hpp"
+#include "swarm/mocap/config.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "test_vrpn_server.hpp"
@@ -29,6 +33,10 @@ namespace swarm {
 namespace {
 
 using namespace mocap_test;
+using testing::NamedBody;
+using testing::NamedPoseArray;
+using testing::RigidBodies;
+using testing::Ros2ArrayNode;
 
 constexpr std::int32_t kEpoch = 1'700'000'000;  // header stamp seconds of robot 1
 
@@ -264,6 +272,106 @@ TEST(MocapRos2Process, MixesVrpnAndRos2OnTheTrackingNodesDomain) {
   const std::string log = ReadText(dir / "mocap.log");
   EXPECT_NE(log.find("stopped: VRPN: "), std::string::npos) << log;
   EXPECT_NE(log.find("stopped: ROS 2: "), std::string::npos) << log;
+}
+
+template <class Msg>
+struct ArrayProcess;
+template <>
+struct ArrayProcess<RigidBodies> {
+  static constexpr const char* kMessage = "mocap4r2_msgs/msg/RigidBodies";
+  static constexpr const char* kTopic = "rigid_bodies";
+  static constexpr const char* kDomain = "209";
+};
+template <>
+struct ArrayProcess<NamedPoseArray> {
+  static constexpr const char* kMessage = "motion_capture_tracking_interfaces/msg/NamedPoseArray";
+  static constexpr const char* kTopic = "/poses";
+  static constexpr const char* kDomain = "219";
+};
+
+template <class Msg>
+class MocapRos2ArrayProcess : public ::testing::Test {};
+using ArrayMessages = ::testing::Types<RigidBodies, NamedPoseArray>;
+TYPED_TEST_SUITE(MocapRos2ArrayProcess, ArrayMessages);
+
+// The real binary reads one topic that carries every body (on its default name, with rclcpp's
+// default QoS): the published PoseFrame has the mapped poses bit for bit, an unknown name is
+// dropped and counted (its name logged), and a body that leaves the samples goes stale while
+// the other stays valid.
+TYPED_TEST(MocapRos2ArrayProcess, PublishesMappedPosesCountsUnknownNamesAndMarksStale) {
+  using P = ArrayProcess<TypeParam>;
+  const fs::path dir = TestDir(std::string("mocap_ros2_array_") + P::kDomain);
+  const fs::path config = dir / "mocap.yaml";
+  std::ofstream(config) << "ros2:\n"
+                        << "  message: " << P::kMessage << "\n"
+                        << "  bodies: [{name: cf1, robot: 1}, {name: cf2, robot: 2}]\n"
+                        << "frame: {x_axis: y, y_axis: -x, yaw: z, origin: [0.0, 1.0]}\n"
+                        << "stale_after: 0.1\nrate: 100\n";
+  const mocap::BridgeConfig loaded = mocap::LoadBridgeConfigFile(config.string());
+  RunDomain run(std::stoi(P::kDomain));
+  Ros2ArrayNode<TypeParam> node(run.bus.participant(), P::kTopic);
+  Child bridge(
+      "swarm-mocap",
+      {testing::Program("swarm-mocap"), "--config", config.string(), "--domain", P::kDomain},
+      dir / "mocap.log");
+  ASSERT_TRUE(node.writer().wait_for_subscriptions(1, 10s)) << ReadText(dir / "mocap.log");
+
+  const NamedBody cf1{"cf1", {0.5, 3.0, 0.3}, Yaw(0.2)};
+  const NamedBody cf2{"cf2", {-1.25, 4.0, 0.3}, Yaw(-0.4)};
+  const NamedBody stranger{"cf9", {40.0, 40.0, 0.0}, Yaw(0.0)};
+  std::uint32_t nanosec = 0;
+  msg::PoseFrame f;
+  ASSERT_TRUE(Pump(
+      run.reader, 5s,
+      [&] {
+        node.Send({cf1, stranger, cf2}, kEpoch, ++nanosec);
+      },
+      [](const msg::PoseFrame& g) { return Valid(g, 0) && Valid(g, 1); }, f))
+      << ReadText(dir / "mocap.log");
+  ASSERT_EQ(f.poses.size(), 2u);
+  Pose2 expected2;
+  for (const auto& [k, body] : {std::pair{0, cf1}, std::pair{1, cf2}}) {
+    std::array<double, 4> q = body.quat;
+    ASSERT_EQ(mocap::CheckReport(body.pos, q, loaded.quaternion_tolerance),
+              mocap::ReportCheck::kAccepted);
+    const Pose2 expected = loaded.frame.Map(body.pos, q);
+    if (k == 1) expected2 = expected;
+    EXPECT_EQ(f.poses[k].id, k + 1);
+    EXPECT_EQ(f.poses[k].x_m, expected.x_m) << body.name;  // bit for bit
+    EXPECT_EQ(f.poses[k].y_m, expected.y_m) << body.name;
+    EXPECT_EQ(f.poses[k].theta_rad, expected.theta_rad) << body.name;
+  }
+  EXPECT_NEAR(f.poses[0].x_m, 3.0, 1e-12);   // plane x = tracker y
+  EXPECT_NEAR(f.poses[0].y_m, -1.5, 1e-12);  // -tracker x - origin 1.0
+  EXPECT_NEAR(f.poses[0].theta_rad, 0.2, 1e-12);
+  EXPECT_GE(f.stamp_ns, std::int64_t{kEpoch} * 1'000'000'000);  // the samples' header stamp
+  EXPECT_LT(f.stamp_ns, std::int64_t{kEpoch + 1} * 1'000'000'000);
+
+  // cf2 leaves the samples: robot 2 goes stale, robot 1 stays valid in every frame.
+  bool robot1_valid = true;
+  ASSERT_TRUE(Pump(
+      run.reader, 2s,
+      [&] {
+        node.Send({cf1, stranger}, kEpoch, ++nanosec);
+      },
+      [&](const msg::PoseFrame& g) {
+        robot1_valid = robot1_valid && Valid(g, 0);
+        return !Valid(g, 1);
+      },
+      f));
+  EXPECT_TRUE(robot1_valid);
+  EXPECT_EQ(f.poses[1].x_m, expected2.x_m);  // last pose kept
+  EXPECT_EQ(f.poses[1].theta_rad, expected2.theta_rad);
+  EXPECT_TRUE(WaitForText(dir / "mocap.log", "robot 2: stale", 2s));
+
+  bridge.Signal(SIGTERM);
+  EXPECT_EQ(WaitExit(bridge, 5000ms), 0) << ReadText(dir / "mocap.log");
+  const std::string log = ReadText(dir / "mocap.log");
+  EXPECT_NE(log.find("dropped a report: unknown body name 'cf9'"), std::string::npos) << log;
+  EXPECT_TRUE(std::regex_search(
+      log, std::regex("stopped: ROS 2: [1-9][0-9]* poses accepted; dropped: 0 non-finite, 0 bad "
+                      "quaternion, [1-9][0-9]* unknown name")))
+      << log;
 }
 
 TEST(MocapRos2Process, BadTopicNameExitsWith2NamingFileLineAndField) {
