@@ -1,5 +1,6 @@
-# swarm-mocap: the motion-capture bridge (VRPN client and/or ROS 2 PoseStamped reader ->
-# swarm/pose, or a recorded log.csv or run.mcap replayed), in place of simworld.
+# swarm-mocap: the motion-capture bridge (VRPN client and/or reader of ROS 2 PoseStamped,
+# RigidBodies or NamedPoseArray -> swarm/pose, or a recorded log.csv or run.mcap replayed), in
+# place of simworld.
 # The library holds the pure parts (wire format, config, frame mapping, staleness), the VRPN
 # connection (its socket, the handshake), the frame publisher and the bridge loop; main.cpp only parses options and publishes.
 find_package(spdlog REQUIRED)

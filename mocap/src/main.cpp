@@ -1,9 +1,10 @@
 // swarm-mocap: publishes swarm/pose in place of swarm-simworld, from one of two sources:
 //
-//   swarm-mocap --config FILE          live: a motion-capture system over VRPN and/or ROS 2
-//                                      PoseStamped topics of tracking nodes (config.hpp,
-//                                      bridge.hpp, ros2_source.hpp); PoseFrames at the config's
-//                                      rate, own ticks
+//   swarm-mocap --config FILE          live: a motion-capture system over VRPN and/or the
+//                                      ROS 2 pose topics of tracking nodes (PoseStamped,
+//                                      RigidBodies or NamedPoseArray; config.hpp, bridge.hpp,
+//                                      ros2_source.hpp); PoseFrames at the config's rate, own
+//                                      ticks
 //   swarm-mocap --replay LOG.csv [--speed X]
 //                                      replay: a recorded log.csv (the recorder's / `swarm sim`'s
 //                                      format, replay.hpp) played at the recorded rate times X
@@ -233,7 +234,8 @@ void Live(const mocap::BridgeConfig& config, runtime::ProcessContext& c, int dom
 int main(int argc, char** argv) {
   CLI::App app{
       "swarm-mocap: publishes swarm/pose in place of swarm-simworld, from a "
-      "motion-capture system (VRPN and/or ROS 2 PoseStamped, --config) or a recorded log.csv "
+      "motion-capture system (VRPN and/or ROS 2 PoseStamped, RigidBodies or NamedPoseArray, "
+      "--config) or a recorded log.csv "
       "(--replay)"};
   runtime::CommonOptions common;
   Options o;

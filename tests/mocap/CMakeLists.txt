@@ -12,8 +12,9 @@ swarm_add_gtest(mocap_process_test
   TIMEOUT 90)
 add_dependencies(mocap_process_test swarm-mocap)
 
-# The ROS 2 pose source (PoseStamped from tracking nodes): in-process against the BodyTable
-# (domain 202), and the real binary with ROS 2-only and mixed VRPN + ROS 2 configs (203-205).
+# The ROS 2 pose source (PoseStamped, RigidBodies, NamedPoseArray from tracking nodes):
+# in-process against the BodyTable and the XCDR1 bytes (domains 202, 206-208), and the real
+# binary with ROS 2-only, array and mixed VRPN + ROS 2 configs (203-205, 209, 219).
 swarm_add_gtest(mocap_ros2_source_test
   SOURCES ros2_source_test.cpp
   LIBS swarm::mocap

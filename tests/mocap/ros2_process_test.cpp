@@ -1,4 +1,4 @@
-// swarm-mocap with ROS 2 PoseStamped sources: the real binary reads topics that this test
+// swarm-mocap with ROS 2 pose sources: the real binary reads topics that this test
 // publishes as ROS 2 tracking nodes do (rt/... names, rclcpp's default QoS), and the test reads
 // swarm/pose back. A ROS 2-only config (no TCP connection at all), a config mixing a VRPN
 // tracker with ROS 2 bodies on the tracking nodes' own DDS domain, and a bad config.

@@ -10,11 +10,13 @@
 /// time), one never seen, and every body of a server whose connection dropped, has
 /// valid = false with its last pose kept (zeros if never seen) - agents treat it as they treat
 /// a missing simworld pose. Frame tick: the bridge's own counter from 0; stamp_ns: the newest
-/// tracker time stamp (VRPN header time, CLOCK_REALTIME on the server; a PoseStamped's
+/// tracker time stamp (VRPN header time, CLOCK_REALTIME on the server; a ROS 2 sample's
 /// header.stamp) among valid bodies, a body's receive time where the source sends none (0), the
 /// bridge's wall clock when none is valid.
 /// Connections: non-blocking connect to the configured addresses only; a lost or refused
-/// server is retried with exponential backoff from 0.1 s up to reconnect_max. A stream with an
+/// server, and one that does not complete the VRPN handshake within handshake_timeout, is
+/// retried with exponential backoff from 0.1 s up to reconnect_max (what each failure logs:
+/// vrpn_connection.hpp). A stream with an
 /// impossible length field cannot be resynchronised: it is counted as a framing error and the
 /// connection is dropped and re-established. Bad reports are dropped and counted
 /// (vrpn::Counters, Ros2Counters), never published; the totals are logged every 10 s when
