@@ -1,5 +1,5 @@
 // swarm-mocap against the scripted VRPN server over loopback; frames read back on DDS.
-// DDS domains 190-199, one per test.
+// DDS domains 190-194, 198, 199, one per test.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -280,6 +280,48 @@ TEST(MocapProcess, SeveralTrackersOnSeveralServers) {
     EXPECT_NEAR(seen->poses[k].y_m, 0.1 * (k + 1), 1e-12) << "robot " << k + 1;
     EXPECT_NEAR(seen->poses[k].theta_rad, 0.1 * (k + 1), 1e-12) << "robot " << k + 1;
   }
+  bridge.Signal(SIGTERM);
+  EXPECT_EQ(WaitExit(bridge, 5000ms), 0) << ReadText(dir / "mocap.log");
+}
+
+// What the binary says when poses never come: a TCP server that never answers the handshake
+// (handshake_timeout from the config, then retried: the server sees our cookie again), and a
+// tracker name the VRPN server does not have (named with the robot, at warning).
+TEST(MocapProcess, SilentServerAndUnknownTrackerAreNamedAtWarning) {
+  const auto dir = TestDir("mocap_silent");
+  testing::NotVrpnServer silent;
+  TestVrpnServer vrpn;
+  const auto config = dir / "mocap.yaml";
+  std::ofstream(config) << "trackers:\n"
+                        << "  - {address: \"Tracker0@127.0.0.1:" << silent.port()
+                        << "\", bodies: [{sensor: 0, robot: 1}]}\n"
+                        << "  - {address: \"Robot3@127.0.0.1:" << vrpn.port()
+                        << "\", bodies: [{sensor: 0, robot: 3}]}\n"
+                        << "handshake_timeout: 0.2\nreconnect_max: 0.5\n";
+  Child bridge("swarm-mocap",
+               {testing::Program("swarm-mocap"), "--config", config.string(), "--domain", "199"},
+               dir / "mocap.log");
+  ASSERT_TRUE(vrpn.Accept(5s)) << ReadText(dir / "mocap.log");
+  // Two attempts on the silent server (bounded at 20 s: counted, not timed).
+  const auto deadline = Clock::now() + 20s;
+  while (silent.received().size() < 2 * mocap::vrpn::kCookieSize && Clock::now() < deadline) {
+    silent.Serve();
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(silent.received().substr(0, 2 * mocap::vrpn::kCookieSize),
+            mocap::vrpn::MakeCookie() + mocap::vrpn::MakeCookie());
+  const std::string silent_label = "127.0.0.1:" + std::to_string(silent.port());
+  EXPECT_TRUE(WaitForText(dir / "mocap.log",
+                          "[warning] cannot reach tracker server " + silent_label +
+                              ": no answer to the VRPN handshake within 0.2 s",
+                          10s))
+      << ReadText(dir / "mocap.log");
+  EXPECT_TRUE(WaitForText(dir / "mocap.log",
+                          "[warning] tracker server 127.0.0.1:" + std::to_string(vrpn.port()) +
+                              " has no tracker named 'Robot3' (its trackers: VRPN Control, "
+                              "Tracker0, Other0): robot 3 (sensor 0) never reports",
+                          10s))
+      << ReadText(dir / "mocap.log");
   bridge.Signal(SIGTERM);
   EXPECT_EQ(WaitExit(bridge, 5000ms), 0) << ReadText(dir / "mocap.log");
 }
