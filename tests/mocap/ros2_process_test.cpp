@@ -274,20 +274,9 @@ TEST(MocapRos2Process, MixesVrpnAndRos2OnTheTrackingNodesDomain) {
   EXPECT_NE(log.find("stopped: ROS 2: "), std::string::npos) << log;
 }
 
+/// The run's DDS domain of each array type's test.
 template <class Msg>
-struct ArrayProcess;
-template <>
-struct ArrayProcess<RigidBodies> {
-  static constexpr const char* kMessage = "mocap4r2_msgs/msg/RigidBodies";
-  static constexpr const char* kTopic = "rigid_bodies";
-  static constexpr const char* kDomain = "209";
-};
-template <>
-struct ArrayProcess<NamedPoseArray> {
-  static constexpr const char* kMessage = "motion_capture_tracking_interfaces/msg/NamedPoseArray";
-  static constexpr const char* kTopic = "/poses";
-  static constexpr const char* kDomain = "219";
-};
+const char* const kArrayDomain = std::is_same_v<Msg, RigidBodies> ? "209" : "219";
 
 template <class Msg>
 class MocapRos2ArrayProcess : public ::testing::Test {};
@@ -299,8 +288,9 @@ TYPED_TEST_SUITE(MocapRos2ArrayProcess, ArrayMessages);
 // dropped and counted (its name logged), and a body that leaves the samples goes stale while
 // the other stays valid.
 TYPED_TEST(MocapRos2ArrayProcess, PublishesMappedPosesCountsUnknownNamesAndMarksStale) {
-  using P = ArrayProcess<TypeParam>;
-  const fs::path dir = TestDir(std::string("mocap_ros2_array_") + P::kDomain);
+  using P = testing::ArrayMessage<TypeParam>;
+  const char* const domain = kArrayDomain<TypeParam>;
+  const fs::path dir = TestDir(std::string("mocap_ros2_array_") + domain);
   const fs::path config = dir / "mocap.yaml";
   std::ofstream(config) << "ros2:\n"
                         << "  message: " << P::kMessage << "\n"
@@ -308,12 +298,11 @@ TYPED_TEST(MocapRos2ArrayProcess, PublishesMappedPosesCountsUnknownNamesAndMarks
                         << "frame: {x_axis: y, y_axis: -x, yaw: z, origin: [0.0, 1.0]}\n"
                         << "stale_after: 0.1\nrate: 100\n";
   const mocap::BridgeConfig loaded = mocap::LoadBridgeConfigFile(config.string());
-  RunDomain run(std::stoi(P::kDomain));
-  Ros2ArrayNode<TypeParam> node(run.bus.participant(), P::kTopic);
-  Child bridge(
-      "swarm-mocap",
-      {testing::Program("swarm-mocap"), "--config", config.string(), "--domain", P::kDomain},
-      dir / "mocap.log");
+  RunDomain run(std::stoi(domain));
+  Ros2ArrayNode<TypeParam> node(run.bus.participant(), P::kDefaultTopic);
+  Child bridge("swarm-mocap",
+               {testing::Program("swarm-mocap"), "--config", config.string(), "--domain", domain},
+               dir / "mocap.log");
   ASSERT_TRUE(node.writer().wait_for_subscriptions(1, 10s)) << ReadText(dir / "mocap.log");
 
   const NamedBody cf1{"cf1", {0.5, 3.0, 0.3}, Yaw(0.2)};

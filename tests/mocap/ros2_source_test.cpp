@@ -154,24 +154,9 @@ TEST(Ros2Source, MapsStampsDropsAndGoesStale) {
   EXPECT_TRUE(table.Frame(10, 2000 * kMs, 0).poses[0].valid);  // robot 1 is unaffected
 }
 
-/// What differs between the two array types in these tests.
+/// The DDS domain of each array type's test.
 template <class Msg>
-struct ArrayType;
-template <>
-struct ArrayType<RigidBodies> {
-  static constexpr const char* kMessage = "mocap4r2_msgs/msg/RigidBodies";
-  static constexpr const char* kTypeName = "mocap4r2_msgs::msg::dds_::RigidBodies_";
-  static constexpr const char* kDefaultTopic = "rigid_bodies";
-  static constexpr int kDomain = 206;
-};
-template <>
-struct ArrayType<NamedPoseArray> {
-  static constexpr const char* kMessage = "motion_capture_tracking_interfaces/msg/NamedPoseArray";
-  static constexpr const char* kTypeName =
-      "motion_capture_tracking_interfaces::msg::dds_::NamedPoseArray_";
-  static constexpr const char* kDefaultTopic = "/poses";
-  static constexpr int kDomain = 207;
-};
+constexpr int kArrayDomain = std::is_same_v<Msg, RigidBodies> ? 206 : 207;
 
 template <class Msg>
 class Ros2ArraySource : public ::testing::Test {};
@@ -183,7 +168,7 @@ TYPED_TEST_SUITE(Ros2ArraySource, ArrayTypes);
 // others, poses are the frame mapping's bit for bit, a name missing from the samples goes stale
 // while the others stay valid, and a lost publisher makes all of them stale.
 TYPED_TEST(Ros2ArraySource, MapsNamesCountsUnknownOnesAndGoesStale) {
-  using T = ArrayType<TypeParam>;
+  using T = swarm::testing::ArrayMessage<TypeParam>;
   EXPECT_STREQ(Ros2ArrayNode<TypeParam>::Descriptor()->m_typename, T::kTypeName);
   EXPECT_EQ(Ros2ArrayNode<TypeParam>::Descriptor()->m_nkeys, 0u);
   const BridgeConfig config = LoadBridgeConfigText(
@@ -196,7 +181,7 @@ TYPED_TEST(Ros2ArraySource, MapsNamesCountsUnknownOnesAndGoesStale) {
           "stale_after: 0.05\n",
       "array.yaml");
   ASSERT_EQ(config.ros2.topic, T::kDefaultTopic);
-  dds::Participant bridge_side(T::kDomain);
+  dds::Participant bridge_side(kArrayDomain<TypeParam>);
   dds::Participant node_side(bridge_side.domain());
   Ros2PoseSource source(bridge_side, config.ros2, config.frame, config.quaternion_tolerance);
   BodyTable table(config.RobotIds(), static_cast<std::int64_t>(config.stale_after_s * 1e9));

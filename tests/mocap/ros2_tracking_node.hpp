@@ -54,6 +54,24 @@ struct NamedBody {
   std::array<double, 4> quat;
 };
 
+/// The ROS 2 names of an array message `Msg`: as the config spells it, the registered DDS type
+/// name, and the topic its nodes publish on by default.
+template <class Msg>
+struct ArrayMessage;
+template <>
+struct ArrayMessage<RigidBodies> {
+  static constexpr const char* kMessage = "mocap4r2_msgs/msg/RigidBodies";
+  static constexpr const char* kTypeName = "mocap4r2_msgs::msg::dds_::RigidBodies_";
+  static constexpr const char* kDefaultTopic = "rigid_bodies";
+};
+template <>
+struct ArrayMessage<NamedPoseArray> {
+  static constexpr const char* kMessage = "motion_capture_tracking_interfaces/msg/NamedPoseArray";
+  static constexpr const char* kTypeName =
+      "motion_capture_tracking_interfaces::msg::dds_::NamedPoseArray_";
+  static constexpr const char* kDefaultTopic = "/poses";
+};
+
 /// A node that publishes all its bodies in one `Msg` (RigidBodies or NamedPoseArray) per Send.
 /// RigidBodies entries carry one marker each (as mocap4r2 drivers fill them), so the layout
 /// of a non-empty nested sequence is on the wire too.

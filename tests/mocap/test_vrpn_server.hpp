@@ -22,6 +22,29 @@
 
 namespace swarm::testing {
 
+/// A listening TCP socket on 127.0.0.1:`port` (0: any free port) with `flags` (SOCK_NONBLOCK
+/// ...) and SO_REUSEADDR, so a closed server's port can be listened on again; sets `bound` to
+/// its port. Throws on failure.
+inline int ListenLoopback(int port, int flags, int& bound) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | flags, 0);
+  if (fd < 0) throw std::runtime_error("socket");
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(fd, 8) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd);
+    throw std::runtime_error("bind/listen: " + why);
+  }
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  bound = ntohs(addr.sin_port);
+  return fd;
+}
+
 class TestVrpnServer {
  public:
   static constexpr std::int32_t kTrackerSender = 5;  // "Tracker0"
@@ -138,23 +161,7 @@ class TestVrpnServer {
   }
 
  private:
-  void Listen(int port) {
-    listen_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (listen_ < 0) throw std::runtime_error("socket");
-    const int one = 1;
-    setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    if (::bind(listen_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-      throw std::runtime_error(std::string("bind: ") + std::strerror(errno));
-    }
-    if (::listen(listen_, 4) != 0) throw std::runtime_error("listen");
-    socklen_t len = sizeof addr;
-    getsockname(listen_, reinterpret_cast<sockaddr*>(&addr), &len);
-    port_ = ntohs(addr.sin_port);
-  }
+  void Listen(int port) { listen_ = ListenLoopback(port, 0, port_); }
   /// Reads and discards what the client sent (its descriptions).
   void Drain() {
     std::uint8_t buf[4096];
@@ -175,23 +182,8 @@ class TestVrpnServer {
 class NotVrpnServer {
  public:
   /// Listens on 127.0.0.1:`port` (0: any free port).
-  explicit NotVrpnServer(std::string reply = "", int port = 0) : reply_(std::move(reply)) {
-    listen_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
-    if (listen_ < 0) throw std::runtime_error("socket");
-    const int one = 1;
-    setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    if (::bind(listen_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-        ::listen(listen_, 8) != 0) {
-      throw std::runtime_error(std::string("bind/listen: ") + std::strerror(errno));
-    }
-    socklen_t len = sizeof addr;
-    getsockname(listen_, reinterpret_cast<sockaddr*>(&addr), &len);
-    port_ = ntohs(addr.sin_port);
-  }
+  explicit NotVrpnServer(std::string reply = "", int port = 0)
+      : reply_(std::move(reply)), listen_(ListenLoopback(port, SOCK_NONBLOCK, port_)) {}
   ~NotVrpnServer() {
     for (int c : clients_) ::close(c);
     ::close(listen_);
@@ -229,8 +221,8 @@ class NotVrpnServer {
 
  private:
   std::string reply_;
+  int port_ = 0;  // before listen_: its initializer sets it
   int listen_ = -1;
-  int port_ = 0;
   std::vector<int> clients_;
   std::string received_;
 };
