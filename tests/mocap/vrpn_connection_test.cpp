@@ -282,6 +282,22 @@ TEST_F(VrpnConnectionTest, AClosedStreamMarksTheBodiesStaleAndRetries) {
 namespace swarm::mocap {
 namespace {
 
+// Reasons name what a peer sent, so their number is capped: past kMaxReasons distinct ones,
+// new ones share one rate-limited line; a known reason keeps its own.
+TEST(DropLog, NamesAtMostKMaxReasonsThenSharesOneLine) {
+  LogCapture log;
+  internal::DropLog drops("src");
+  const std::size_t n = internal::DropLog::kMaxReasons;
+  for (std::size_t i = 0; i < n + 50; ++i) drops.Note("sensor " + std::to_string(i), 0);
+  drops.Note("sensor 0", 2'000'000'000);  // a known reason, a second later: its own line
+  const std::string text = log.text();
+  EXPECT_EQ(Count(text, "src: dropped a report: sensor "), n + 1) << text;
+  EXPECT_EQ(Count(text, "src: dropped a report: sensor 0 "), 2u);
+  EXPECT_EQ(Count(text, std::string("src: dropped a report: ") + internal::DropLog::kOtherReasons),
+            1u);
+  EXPECT_EQ(Count(text, "sensor " + std::to_string(n) + " "), 0u);
+}
+
 // Tracker1 is not on the server at all, and Tracker0's sensor 2 never reports: each is named at
 // warning level, with what the server does have, once a connection, kSilentBodyS after the
 // handshake (not before); reports of trackers and sensors not in the config name them.

@@ -55,9 +55,9 @@
 /// quaternion_tolerance: 0.01         # reports with | |q| - 1 | above it are dropped, (0, 1]
 /// reconnect_max: 2.0                 # s, cap of the reconnect backoff (starts at 0.1 s),
 ///                                    # 0.1..60
-/// handshake_timeout: 3.0             # s a VRPN server may take from the TCP connect to its
-///                                    # cookie; longer is a failed attempt (retried with the
-///                                    # backoff), 0.1..60
+/// handshake_timeout: 3.0             # s a VRPN attempt may take from its start (the TCP
+///                                    # connect included) to the server's cookie; longer is a
+///                                    # failed attempt (retried with the backoff), 0.1..60
 /// ```
 /// ROS 2 topic names follow ROS 2's rules, length included (dds/ros2.hpp). Why the numbers are
 /// bounded: the constants below.

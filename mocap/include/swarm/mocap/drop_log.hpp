@@ -3,6 +3,7 @@
 /// source: at most one line per source, reason and second; the counts are in the bridge's periodic
 /// summary.
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -22,6 +23,12 @@ class DropLog {
  public:
   /// `source` names the source in every line (a server's host:port, a ROS 2 topic).
   explicit DropLog(std::string source) : source_(std::move(source)) {}
+
+  /// Most distinct reasons remembered: reasons name what the peer sent (a tracker and sensor, a
+  /// body name), so a peer could otherwise grow the map without bound. Past it, new reasons
+  /// share one line, kOtherReasons.
+  static constexpr std::size_t kMaxReasons = 256;
+  static constexpr const char* kOtherReasons = "other reasons (too many distinct ones to name)";
 
   /// Logs "SOURCE: dropped a report: REASON (counted, not published)" unless the same reason
   /// was logged less than a second before `now_mono_ns`.
