@@ -25,11 +25,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                  "NAME@HOST:PORT");
       FUZZ_CHECK(!t.bodies.empty(), "a tracker has bodies");
     }
+    const bool by_name = c.ros2.message != mocap::Ros2Message::kPoseStamped;
     for (const mocap::Ros2BodyConfig& b : c.ros2.bodies) {
-      FUZZ_CHECK(swarm::dds::ros2::TopicNameProblem("", b.topic).empty() &&
-                     b.dds_topic == swarm::dds::ros2::TopicName("", b.topic),
+      // PoseStamped: a topic per body; the array types: a name per body on the section's topic.
+      const std::string& topic = by_name ? c.ros2.topic : b.topic;
+      const std::string& dds_topic = by_name ? c.ros2.dds_topic : b.dds_topic;
+      FUZZ_CHECK(swarm::dds::ros2::TopicNameProblem("", topic).empty() &&
+                     dds_topic == swarm::dds::ros2::TopicName("", topic),
                  "a ROS 2 topic and its DDS name");
+      FUZZ_CHECK(by_name ? !b.name.empty() && b.topic.empty() : b.name.empty(),
+                 "a body name exactly for the array types");
     }
+    FUZZ_CHECK(c.handshake_timeout_s >= mocap::kMinHandshakeTimeoutS &&
+                   c.handshake_timeout_s <= mocap::kMaxHandshakeTimeoutS,
+               "handshake_timeout in its bounds");
     FUZZ_CHECK(c.frame.x_axis.index != c.frame.y_axis.index, "perpendicular axes");
     FUZZ_CHECK(std::isfinite(c.frame.origin[0]) && std::isfinite(c.frame.origin[1]) &&
                    std::abs(c.frame.yaw_offset) <= 2 * M_PI,
