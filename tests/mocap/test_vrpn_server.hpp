@@ -22,6 +22,29 @@
 
 namespace swarm::testing {
 
+/// A listening TCP socket on 127.0.0.1:`port` (0: any free port) with `flags` (SOCK_NONBLOCK
+/// ...) and SO_REUSEADDR, so a closed server's port can be listened on again; sets `bound` to
+/// its port. Throws on failure.
+inline int ListenLoopback(int port, int flags, int& bound) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | flags, 0);
+  if (fd < 0) throw std::runtime_error("socket");
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(fd, 8) != 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd);
+    throw std::runtime_error("bind/listen: " + why);
+  }
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  bound = ntohs(addr.sin_port);
+  return fd;
+}
+
 class TestVrpnServer {
  public:
   static constexpr std::int32_t kTrackerSender = 5;  // "Tracker0"
@@ -138,23 +161,7 @@ class TestVrpnServer {
   }
 
  private:
-  void Listen(int port) {
-    listen_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (listen_ < 0) throw std::runtime_error("socket");
-    const int one = 1;
-    setsockopt(listen_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    sockaddr_in addr{};
-    addr.sin_family = AF_INET;
-    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    addr.sin_port = htons(static_cast<std::uint16_t>(port));
-    if (::bind(listen_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-      throw std::runtime_error(std::string("bind: ") + std::strerror(errno));
-    }
-    if (::listen(listen_, 4) != 0) throw std::runtime_error("listen");
-    socklen_t len = sizeof addr;
-    getsockname(listen_, reinterpret_cast<sockaddr*>(&addr), &len);
-    port_ = ntohs(addr.sin_port);
-  }
+  void Listen(int port) { listen_ = ListenLoopback(port, 0, port_); }
   /// Reads and discards what the client sent (its descriptions).
   void Drain() {
     std::uint8_t buf[4096];
@@ -166,6 +173,58 @@ class TestVrpnServer {
   int client_ = -1;
   int port_ = 0;
   std::string client_cookie_;
+};
+
+/// A TCP server on loopback that is not a VRPN server: it accepts, reads what each client
+/// sends and either stays silent (a frozen server, an HTTP server waiting for a request) or
+/// answers every client with `reply` (an HTTP server's error page) and keeps the connection
+/// open. Driven by the test: Serve() does what is pending, without blocking.
+class NotVrpnServer {
+ public:
+  /// Listens on 127.0.0.1:`port` (0: any free port).
+  explicit NotVrpnServer(std::string reply = "", int port = 0)
+      : reply_(std::move(reply)), listen_(ListenLoopback(port, SOCK_NONBLOCK, port_)) {}
+  ~NotVrpnServer() {
+    for (int c : clients_) ::close(c);
+    ::close(listen_);
+  }
+  NotVrpnServer(const NotVrpnServer&) = delete;
+  NotVrpnServer& operator=(const NotVrpnServer&) = delete;
+
+  int port() const { return port_; }
+  /// Accepts pending clients (answering each with the reply) and reads what they sent.
+  void Serve() {
+    for (;;) {
+      const int c = ::accept4(listen_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+      if (c < 0) break;
+      clients_.push_back(c);
+      if (!reply_.empty()) ::send(c, reply_.data(), reply_.size(), MSG_NOSIGNAL);
+    }
+    char buf[4096];
+    for (int c : clients_) {
+      ssize_t n = 0;
+      while ((n = ::recv(c, buf, sizeof buf, 0)) > 0) received_.append(buf, std::size_t(n));
+    }
+  }
+  /// Serves until `bytes` bytes were received in all or 2 s passed (a bound only).
+  bool ServeUntilReceived(std::size_t bytes) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    while (received_.size() < bytes && std::chrono::steady_clock::now() < deadline) {
+      Serve();
+      ::usleep(1000);
+    }
+    return received_.size() >= bytes;
+  }
+  std::size_t clients() const { return clients_.size(); }
+  /// Everything the clients sent, in order of arrival per client.
+  const std::string& received() const { return received_; }
+
+ private:
+  std::string reply_;
+  int port_ = 0;  // before listen_: its initializer sets it
+  int listen_ = -1;
+  std::vector<int> clients_;
+  std::string received_;
 };
 
 }  // namespace swarm::testing
