@@ -10,6 +10,7 @@ add_library(swarm_core
   src/controller.cpp
   src/kinematics.cpp
   src/scenario.cpp
+  src/schedule.cpp
   src/step_scale.cpp
 )
 add_library(swarm::core ALIAS swarm_core)

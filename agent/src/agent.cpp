@@ -34,6 +34,7 @@ std::string MissingIds(const Scenario& scenario, const runtime::FrameReading& r)
 Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const AgentOptions& options,
              const runtime::StopSignals& stop, const runtime::PeerWatch* peers)
     : scenario_(scenario),
+      live_(scenario),
       ids_(scenario),
       index_(index),
       id_(scenario.robots[index].id),
@@ -141,10 +142,12 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
     Publish(k, Command{});
     return;
   }
-  // Scaled exactly as the in-process runner scales it (1: the raw command bit for bit).
+  // Scaled exactly as the in-process runner scales it (1: the raw command bit for bit), with
+  // the goals and gains of tick k.
+  const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(k));
   const Command cmd = ScaleCommand(
-      scenario_, index_,
-      RobotCommand(scenario_, index_, r.poses, PositionsOf(r.poses), connectivity_->reading.terms),
+      scenario, index_,
+      RobotCommand(scenario, index_, r.poses, PositionsOf(r.poses), connectivity_->reading.terms),
       connectivity_->reading.step.Factor());
   Publish(k, cmd);
   spdlog::debug("tick {}: vx {} vy {} v {} omega {}", k, cmd.vx_mps, cmd.vy_mps, cmd.v_mps,

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "swarm/core/scenario.hpp"
+#include "swarm/core/schedule.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
@@ -67,6 +68,7 @@ class Agent {
   std::uint64_t LastKnownTick() const;
 
   const Scenario& scenario_;
+  LiveScenario live_;  ///< scenario_ with the updates due by the last tick answered applied
   IdIndex ids_;
   int index_;
   int id_;

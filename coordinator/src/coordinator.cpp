@@ -31,6 +31,7 @@ Coordinator::Coordinator(runtime::Bus& bus, Scenario scenario, CoordinatorOption
                          const runtime::StopSignals* stop, const runtime::PeerWatch* peers)
     : bus_(bus),
       scenario_(std::move(scenario)),
+      live_(scenario_),
       options_(options),
       stop_(stop),
       peers_(peers),
@@ -103,26 +104,28 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
     if (!complete) return;
   }
 
+  // The goals and gains of this tick (schedule and live updates), as every agent uses them.
+  const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(frame.tick));
   const Positions x = PositionsOf(frame.poses);
   const CoordinatorTerms computed =
-      ComputeCoordinatorTerms(x, scenario_.controller, lambda2_state_);
+      ComputeCoordinatorTerms(x, scenario.controller, lambda2_state_);
   const ConnectivityTerms& terms = computed.terms;
   const double lambda2 = computed.lambda2;
   // The runner's decision for this tick, from the same poses and terms (docs/runtime.md).
-  const StepScale step = ComputeStepScale(scenario_, frame.poses, terms);
+  const StepScale step = ComputeStepScale(scenario, frame.poses, terms);
   const msg::Connectivity sample =
-      runtime::MakeConnectivity(scenario_, frame.tick, frame.stamp_ns, terms, lambda2, step);
+      runtime::MakeConnectivity(scenario, frame.tick, frame.stamp_ns, terms, lambda2, step);
   writer_.write(msg::WireView(sample));
   ++stats_.published;
   CountStep(frame.tick, step);
 
   // D <= alpha: the barrier failed (log D = -inf when disconnected, so alpha = 0 works too).
   const bool lost =
-      !terms.connected || terms.log_det_m <= std::log(scenario_.controller.connectivity.alpha);
+      !terms.connected || terms.log_det_m <= std::log(scenario.controller.connectivity.alpha);
   if (!have_state_ || lost != lost_) {
     if (lost) {
       spdlog::warn("tick {}: connectivity lost (D = {:.3g} <= alpha = {}, lambda2 = {:.3g})",
-                   frame.tick, std::exp(terms.log_det_m), scenario_.controller.connectivity.alpha,
+                   frame.tick, std::exp(terms.log_det_m), scenario.controller.connectivity.alpha,
                    lambda2);
     } else if (have_state_) {
       spdlog::info("tick {}: connectivity restored (D = {:.3g}, lambda2 = {:.3g})", frame.tick,

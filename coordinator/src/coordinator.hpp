@@ -25,6 +25,7 @@
 #include <memory>
 
 #include "swarm/core/scenario.hpp"
+#include "swarm/core/schedule.hpp"
 #include "swarm/dds/entity.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
@@ -91,6 +92,7 @@ class Coordinator {
 
   runtime::Bus& bus_;
   Scenario scenario_;
+  LiveScenario live_;  ///< scenario_ with the updates due by the last frame applied
   CoordinatorOptions options_;
   const runtime::StopSignals* stop_;
   const runtime::PeerWatch* peers_;

@@ -33,7 +33,7 @@ std::int64_t SourceNs(const dds_sample_info_t& info) { return info.source_timest
 // ---------------------------------------------------------------------------------------------
 RowAssembler::RowAssembler(const Scenario& scenario, std::uint64_t command_timeout_ticks,
                            bool strict)
-    : scenario_(scenario),
+    : live_(scenario),
       commands_(scenario.robots.size()),
       command_timeout_ticks_(command_timeout_ticks),
       strict_(strict),
@@ -59,14 +59,17 @@ void RowAssembler::AddCommand(int index, std::uint64_t tick, const Command& comm
 
 bool RowAssembler::Complete(std::uint64_t k) const {
   if (!frames_.contains(k) || !connectivity_.contains(k)) return false;
-  for (std::size_t i = 0; i < scenario_.robots.size(); ++i) {
-    if (scenario_.robots[i].script) continue;
+  const Scenario& scenario = live_.current();
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    if (scenario.robots[i].script) continue;
     if (!commands_[i].contains(k)) return false;
   }
   return true;
 }
 
 sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
+  // The goals and gains of tick k, as the coordinator and the agents computed it.
+  const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(k));
   auto frame = frames_.find(k);
   std::vector<Pose2> poses = std::move(frame->second);
   frames_.erase(frame);
@@ -80,22 +83,22 @@ sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
     step = c->second.step;
   } else {
     // Same functions and input as the coordinator, so the same log D, beta and step factor.
-    terms = ComputeConnectivityTerms(x, scenario_.controller);
-    step = ComputeStepScale(scenario_, poses, terms);
+    terms = ComputeConnectivityTerms(x, scenario.controller);
+    step = ComputeStepScale(scenario, poses, terms);
     ++missing_connectivity_;
     incomplete = true;
   }
   connectivity_.erase(connectivity_.begin(), connectivity_.upper_bound(k));
 
-  const int n = static_cast<int>(scenario_.robots.size());
+  const int n = static_cast<int>(scenario.robots.size());
   sim::TickRecord record;
   record.tick = static_cast<std::int64_t>(k);
-  record.t_s = static_cast<double>(k) * scenario_.TickPeriod();
+  record.t_s = static_cast<double>(k) * scenario.TickPeriod();
   record.applied.reserve(n);
   for (int i = 0; i < n; ++i) {
     Command raw{};
-    if (scenario_.robots[i].script) {
-      raw = RobotCommand(scenario_, i, poses, x, terms);
+    if (scenario.robots[i].script) {
+      raw = RobotCommand(scenario, i, poses, x, terms);
     } else {
       auto& held = commands_[i];
       const auto after = held.upper_bound(k);
@@ -110,10 +113,10 @@ sim::TickRecord RowAssembler::MakeRow(std::uint64_t k) {
       }
       held.erase(held.begin(), after);
     }
-    record.applied.push_back(ApplyActuatorLimits(raw, scenario_.model, scenario_.limits));
+    record.applied.push_back(ApplyActuatorLimits(raw, scenario.model, scenario.limits));
   }
 
-  const sim::Diagnostics diag = sim::Diagnose(x, scenario_.controller.bump);
+  const sim::Diagnostics diag = sim::Diagnose(x, scenario.controller.bump);
   record.log_det_m = terms.log_det_m;
   record.beta = terms.beta;
   record.lambda2 = diag.lambda2;
@@ -201,7 +204,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
       log_((std::filesystem::create_directories(options.out_dir), options.out_dir / "log.csv"),
            scenario),
       run_file_(options.out_dir / "run.mcap", scenario),
-      summary_(scenario),
+      summary_(rows_.live().current()),
       last_known_poses_(InitialState(scenario).poses) {
   waitset_.attach(poses_.reader());
   waitset_.attach(connectivity_reader_);
@@ -315,6 +318,7 @@ int Recorder::Finish(const char* why) {
     return runtime::kExitOk;
   }
   sim::Summary summary = summary_.Finish();
+  summary.updates = sim::UpdateMarks(rows_.live());
   summary.missing_ticks = gaps_.missing();
   for (const auto& [a, b] : gaps_.ranges()) {
     summary.missing_tick_ranges.emplace_back(static_cast<std::int64_t>(a),

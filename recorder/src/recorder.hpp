@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "swarm/core/scenario.hpp"
+#include "swarm/core/schedule.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runlog/run_file.hpp"
@@ -76,6 +77,9 @@ class RowAssembler {
   /// True when frame k, connectivity k and every non-scripted robot's command for k are held.
   bool Complete(std::uint64_t k) const;
   std::size_t held_frames() const { return frames_.size(); }
+  /// The goals and gains as of the last row, and the updates applied so far.
+  const LiveScenario& live() const { return live_; }
+  LiveScenario& live() { return live_; }
   std::optional<std::uint64_t> last_row_tick() const { return last_row_; }
   std::int64_t late_commands() const { return late_commands_; }
   std::int64_t missing_connectivity() const { return missing_connectivity_; }
@@ -86,7 +90,7 @@ class RowAssembler {
  private:
   sim::TickRecord MakeRow(std::uint64_t k);
 
-  const Scenario& scenario_;
+  LiveScenario live_;
   std::map<std::uint64_t, std::vector<Pose2>> frames_;
   std::map<std::uint64_t, runtime::ConnectivityReading> connectivity_;
   std::vector<std::map<std::uint64_t, Command>> commands_;  ///< per robot index, by tick

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdint>
+#include <initializer_list>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -14,6 +16,7 @@
 
 #include "swarm/config/yaml_reader.hpp"
 #include "swarm/core/graph.hpp"
+#include "swarm/core/schedule.hpp"
 
 namespace swarm {
 namespace {
@@ -41,6 +44,10 @@ std::optional<Value> ReadOptionalValue(const Reader& reader, const Map& map,
   return ReadValue(reader, map, key);
 }
 
+/// The value as messages show it: as written, or the number when it comes from the scenario
+/// (a live update's unchanged parameter has no node).
+std::string Shown(const Value& v) { return v.node.IsDefined() ? Render(v.node) : FormatNumber(v.x); }
+
 void RequireAtLeast(const Reader& reader, const Value& v, double bound) {
   if (!(v.x >= bound)) {
     reader.Fail(v.node, v.field, Render(v.node), "must be >= " + FormatNumber(bound));
@@ -49,12 +56,17 @@ void RequireAtLeast(const Reader& reader, const Value& v, double bound) {
 void RequirePositive(const Reader& reader, const Value& v) {
   if (!(v.x > 0.0)) reader.Fail(v.node, v.field, Render(v.node), "must be > 0");
 }
+/// small < large, reported at `small` when it was written here, else at `large` (an update
+/// that changes only one side of the pair).
 void RequireSmaller(const Reader& reader, const Value& small, const Value& large,
-                    const std::string& large_name) {
-  if (!(small.x < large.x)) {
+                    const std::string& large_name, const std::string& small_name = "") {
+  if (small.x < large.x) return;
+  if (small.node.IsDefined() || small_name.empty()) {
     reader.Fail(small.node, small.field, Render(small.node),
-                "must be smaller than " + large_name + " (" + Render(large.node) + ")");
+                "must be smaller than " + large_name + " (" + Shown(large) + ")");
   }
+  reader.Fail(large.node, large.field, Render(large.node),
+              "must be larger than " + small_name + " (" + Shown(small) + ")");
 }
 
 /// The nodes later checks point at.
@@ -77,46 +89,79 @@ void ParseKinds(const Reader& reader, const Map& top, Scenario& s) {
   s.controller.law = law == "bounded" ? ConnectivityLaw::kBounded : ConnectivityLaw::kLambda2Max;
 }
 
-/// parameters: Table I.
-void ParseParameters(const Reader& reader, const Map& top, Scenario& s, Nodes& nodes) {
-  const Map params = reader.Fields(
-      top.Required("parameters"), "parameters",
-      {"kc", "kf", "ka", "alpha", "alpha_bar", "rho1", "rho2", "R", "r", "ktheta", "kp"},
-      nodes.root);
-  const Value kc = ReadValue(reader, params, "kc");
-  RequireAtLeast(reader, kc, 0.0);
-  const Value kf = ReadValue(reader, params, "kf");
-  RequireAtLeast(reader, kf, 0.0);
-  const Value ka = ReadValue(reader, params, "ka");
-  RequireAtLeast(reader, ka, 0.0);
-  const Value alpha = ReadValue(reader, params, "alpha");
-  RequireAtLeast(reader, alpha, 0.0);
-  const Value alpha_bar = ReadValue(reader, params, "alpha_bar");
-  RequireSmaller(reader, alpha, alpha_bar, "alpha_bar");
-  const Value rho1 = ReadValue(reader, params, "rho1");
-  RequirePositive(reader, rho1);
-  const Value rho2 = ReadValue(reader, params, "rho2");
-  RequireSmaller(reader, rho1, rho2, "rho2");
-  const Value big_r = ReadValue(reader, params, "R");
-  const Value small_r = ReadValue(reader, params, "r");
-  RequirePositive(reader, small_r);
-  RequireSmaller(reader, small_r, big_r, "R");
-  const bool unicycle = s.model == RobotModel::kUnicycle;
+/// Table I's parameters as one set: read from `params` (a scenario's `parameters:`, every key
+/// required; or an update's `gains:`, every key optional, the rest from `s`), checked together
+/// and stored into `s`.
+struct ParameterSet {
+  Value kc, kf, ka, alpha, alpha_bar, rho1, rho2, big_r, small_r;
+  std::optional<Value> ktheta, kp;
+};
+
+ParameterSet ReadParameters(const Reader& reader, const Map& params, const Scenario* current) {
+  const auto read = [&](const char* key, double now) {
+    if (current == nullptr || params.Has(key)) return ReadValue(reader, params, key);
+    return Value{now, YAML::Node(), std::string("parameters.") + key};
+  };
+  const ControllerParams c = current ? current->controller : ControllerParams{};
+  ParameterSet p{read("kc", c.gains.kc),
+                 read("kf", c.gains.kf),
+                 read("ka", c.gains.ka),
+                 read("alpha", c.connectivity.alpha),
+                 read("alpha_bar", c.connectivity.alpha_bar),
+                 read("rho1", c.bump.rho1_m),
+                 read("rho2", c.bump.rho2_m),
+                 read("R", c.avoidance.R_m),
+                 read("r", c.avoidance.r_m),
+                 std::nullopt,
+                 std::nullopt};
+  const bool unicycle = (current ? current->model : RobotModel::kSingleIntegrator) ==
+                        RobotModel::kUnicycle;
   for (const char* key : {"ktheta", "kp"}) {
-    if (unicycle) params.Required(key, "model is unicycle");
-    if (const auto v = ReadOptionalValue(reader, params, key)) {
-      RequirePositive(reader, *v);
-      (std::string(key) == "kp" ? s.unicycle.kp : s.unicycle.ktheta) = v->x;
+    std::optional<Value>& v = std::string(key) == "kp" ? p.kp : p.ktheta;
+    if (params.Has(key)) {
+      v = ReadValue(reader, params, key);
+    } else if (current != nullptr && unicycle) {
+      v = Value{std::string(key) == "kp" ? current->unicycle.kp : current->unicycle.ktheta,
+                YAML::Node(), std::string("parameters.") + key};
     }
   }
-  s.controller.gains = {kc.x, kf.x, ka.x};
-  s.controller.connectivity = {alpha.x, alpha_bar.x};
-  s.controller.bump = {rho1.x, rho2.x};
-  s.controller.avoidance = {big_r.x, small_r.x};
-  nodes.rho2 = rho2;
-  nodes.alpha = alpha;
-  nodes.alpha_bar = alpha_bar;
-  nodes.r = small_r;
+  return p;
+}
+
+void CheckAndStoreParameters(const Reader& reader, const ParameterSet& p, Scenario& s) {
+  for (const Value* v : {&p.kc, &p.kf, &p.ka, &p.alpha}) RequireAtLeast(reader, *v, 0.0);
+  RequireSmaller(reader, p.alpha, p.alpha_bar, "alpha_bar", "alpha");
+  RequirePositive(reader, p.rho1);
+  RequireSmaller(reader, p.rho1, p.rho2, "rho2", "rho1");
+  RequirePositive(reader, p.small_r);
+  RequireSmaller(reader, p.small_r, p.big_r, "R", "r");
+  if (p.ktheta) RequirePositive(reader, *p.ktheta);
+  if (p.kp) RequirePositive(reader, *p.kp);
+  s.controller.gains = {p.kc.x, p.kf.x, p.ka.x};
+  s.controller.connectivity = {p.alpha.x, p.alpha_bar.x};
+  s.controller.bump = {p.rho1.x, p.rho2.x};
+  s.controller.avoidance = {p.big_r.x, p.small_r.x};
+  if (p.ktheta) s.unicycle.ktheta = p.ktheta->x;
+  if (p.kp) s.unicycle.kp = p.kp->x;
+}
+
+/// The keys of `parameters:` (and of an update's `gains:`).
+const std::initializer_list<const char*> kParameterKeys{
+    "kc", "kf", "ka", "alpha", "alpha_bar", "rho1", "rho2", "R", "r", "ktheta", "kp"};
+
+/// parameters: Table I.
+void ParseParameters(const Reader& reader, const Map& top, Scenario& s, Nodes& nodes) {
+  const Map params =
+      reader.Fields(top.Required("parameters"), "parameters", kParameterKeys, nodes.root);
+  if (s.model == RobotModel::kUnicycle) {
+    for (const char* key : {"ktheta", "kp"}) params.Required(key, "model is unicycle");
+  }
+  const ParameterSet p = ReadParameters(reader, params, nullptr);
+  CheckAndStoreParameters(reader, p, s);
+  nodes.rho2 = p.rho2;
+  nodes.alpha = p.alpha;
+  nodes.alpha_bar = p.alpha_bar;
+  nodes.r = p.small_r;
 }
 
 /// limits: optional; a limit and its dead zone checked together; how the swarm meets them.
@@ -338,13 +383,173 @@ void CheckStartConnectivity(const Reader& reader, const Scenario& s, const Nodes
   reader.Fail(nodes.robots, "robots[*].start", value, problem, nodes.root);
 }
 
+/// Robot goals of a formation kind, for the controlled robots in scenario order.
+std::vector<std::pair<int, Eigen::Vector2d>> ParseFormation(const Reader& reader, const Map& entry,
+                                                            const Scenario& s) {
+  const YAML::Node node = entry.Optional("formation");
+  const std::string field = entry.Child("formation");
+  const Map f = reader.Fields(node, field, {"kind", "center", "side", "spacing", "angle"},
+                              entry.node());
+  const std::string kind = reader.OneOf(f.Required("kind"), f.Child("kind"), {"line", "square"});
+  Eigen::Vector2d center(0.0, 0.0);
+  if (f.Has("center")) {
+    const std::vector<double> c = reader.Numbers(f.Optional("center"), f.Child("center"), 2, "[x, y]");
+    center = {c[0], c[1]};
+  }
+  std::vector<int> controlled;
+  for (std::size_t k = 0; k < s.robots.size(); ++k) {
+    if (!s.robots[k].script) controlled.push_back(static_cast<int>(k));
+  }
+  std::vector<std::pair<int, Eigen::Vector2d>> goals;
+  if (kind == "square") {
+    // Corners counter-clockwise from (+, +), as experiment 2's goals are listed.
+    if (controlled.size() != 4) {
+      reader.Fail(node, field, Render(node),
+                  "a square needs exactly 4 controlled robots, the scenario has " +
+                      std::to_string(controlled.size()));
+    }
+    const Value side = ReadValue(reader, f, "side");
+    RequirePositive(reader, side);
+    const double h = side.x / 2.0;
+    const Eigen::Vector2d corners[4] = {{h, h}, {-h, h}, {-h, -h}, {h, -h}};
+    for (std::size_t k = 0; k < 4; ++k) goals.emplace_back(controlled[k], center + corners[k]);
+    return goals;
+  }
+  // A line through the centre at `angle`, `spacing` apart, in scenario order.
+  const Value spacing = ReadValue(reader, f, "spacing");
+  RequirePositive(reader, spacing);
+  const double angle = f.Has("angle") ? reader.Number(f.Optional("angle"), f.Child("angle")) : 0.0;
+  const Eigen::Vector2d along(std::cos(angle), std::sin(angle));
+  const double mid = (static_cast<double>(controlled.size()) - 1.0) / 2.0;
+  for (std::size_t k = 0; k < controlled.size(); ++k) {
+    goals.emplace_back(controlled[k], center + (static_cast<double>(k) - mid) * spacing.x * along);
+  }
+  return goals;
+}
+
+/// New goals by robot id: known, controlled, each once.
+std::vector<std::pair<int, Eigen::Vector2d>> ParseGoals(const Reader& reader, const Map& entry,
+                                                        const Scenario& s) {
+  const std::string field = entry.Child("goals");
+  const YAML::Node list = reader.Sequence(entry.Optional("goals"), field);
+  const IdIndex ids(s);
+  std::vector<std::pair<int, Eigen::Vector2d>> goals;
+  std::unordered_map<int, std::size_t> seen;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = field + "[" + std::to_string(k) + "]";
+    const Map g = reader.Fields(list[k], path, {"id", "goal"}, list);
+    const YAML::Node id_node = g.Required("id");
+    const int id = reader.Int(id_node, g.Child("id"));
+    const auto index = ids(id);
+    if (!index) reader.Fail(id_node, g.Child("id"), Render(id_node), "no robot has this id");
+    if (s.robots[static_cast<std::size_t>(*index)].script) {
+      reader.Fail(id_node, g.Child("id"), Render(id_node),
+                  "robot is scripted (motion:) and has no goal to change");
+    }
+    if (const auto [at, fresh] = seen.emplace(id, k); !fresh) {
+      reader.Fail(id_node, g.Child("id"), Render(id_node),
+                  "duplicate robot id (also " + field + "[" + std::to_string(at->second) + "])");
+    }
+    const std::vector<double> xy = reader.Numbers(g.Required("goal"), g.Child("goal"), 2, "[x, y]");
+    goals.emplace_back(*index, Eigen::Vector2d(xy[0], xy[1]));
+  }
+  return goals;
+}
+
+/// The body of one update (goals | formation, gains), checked against `s` as it stands at the
+/// update's tick; `s` is left unchanged.
+ScheduledUpdate ParseUpdateBody(const Reader& reader, const Map& entry, const Scenario& s) {
+  if (!entry.Has("goals") && !entry.Has("formation") && !entry.Has("gains")) {
+    reader.Fail(entry.node(), entry.Child("goals"), "",
+                "an update needs goals, formation or gains");
+  }
+  if (entry.Has("goals") && entry.Has("formation")) {
+    reader.Fail(entry.Optional("formation"), entry.Child("formation"),
+                Render(entry.Optional("formation")), "an update may not have both goals and formation");
+  }
+  ScheduledUpdate u;
+  if (entry.Has("goals")) u.goals = ParseGoals(reader, entry, s);
+  if (entry.Has("formation")) u.goals = ParseFormation(reader, entry, s);
+  if (entry.Has("gains")) {
+    const Map gains = reader.Fields(entry.Optional("gains"), entry.Child("gains"), kParameterKeys,
+                                    entry.node());
+    if (s.model != RobotModel::kUnicycle) {
+      for (const char* key : {"ktheta", "kp"}) {
+        if (gains.Has(key)) {
+          reader.Fail(gains.Optional(key), gains.Child(key), Render(gains.Optional(key)),
+                      "is a unicycle gain; the model is single_integrator");
+        }
+      }
+    }
+    Scenario next = s;
+    const ParameterSet p = ReadParameters(reader, gains, &s);
+    CheckAndStoreParameters(reader, p, next);
+    const ConnectivityParams& band = next.controller.connectivity;
+    if (next.guard.enabled && !(band.alpha + next.guard.margin < band.alpha_bar)) {
+      const Value& at = p.alpha_bar.node.IsDefined() ? p.alpha_bar : p.alpha;
+      reader.Fail(at.node, at.field, Shown(at),
+                  "alpha (" + Shown(p.alpha) + ") + the guard's margin (" +
+                      FormatNumber(next.guard.margin) + ") must be smaller than alpha_bar (" +
+                      Shown(p.alpha_bar) + ")");
+    }
+    u.controller = next.controller;
+    if (s.model == RobotModel::kUnicycle) u.unicycle = next.unicycle;
+  }
+  return u;
+}
+
+/// schedule: optional; entries by strictly increasing tick, each checked against the scenario
+/// as the entries before it left it.
+void ParseSchedule(const Reader& reader, const Map& top, Scenario& s, const Nodes& nodes) {
+  if (!top.Has("schedule")) return;
+  const YAML::Node list = reader.Sequence(top.Optional("schedule"), "schedule");
+  Scenario state = s;
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = "schedule[" + std::to_string(k) + "]";
+    const Map entry =
+        reader.Fields(list[k], path, {"time", "tick", "goals", "formation", "gains"}, nodes.root);
+    if (entry.Has("time") == entry.Has("tick")) {
+      reader.Fail(list[k], path + ".time", "", "give exactly one of time (s) and tick");
+    }
+    std::int64_t tick = 0;
+    YAML::Node at_node;
+    if (entry.Has("time")) {
+      at_node = entry.Optional("time");
+      const double t = reader.Number(at_node, entry.Child("time"));
+      if (!(t >= 0.0 && t <= s.duration_s)) {
+        reader.Fail(at_node, entry.Child("time"), Render(at_node),
+                    "must lie within the run, 0 .. duration (" + FormatNumber(s.duration_s) + " s)");
+      }
+      tick = std::llround(t * s.tick_rate_hz);
+    } else {
+      at_node = entry.Optional("tick");
+      tick = reader.Int(at_node, entry.Child("tick"));
+      if (tick > s.TickCount()) {
+        reader.Fail(at_node, entry.Child("tick"), Render(at_node),
+                    "must lie within the run, 0 .. " + std::to_string(s.TickCount()));
+      }
+    }
+    if (!s.schedule.empty() && tick <= s.schedule.back().tick) {
+      reader.Fail(at_node, path, Render(at_node),
+                  "updates must come at strictly increasing ticks (tick " + std::to_string(tick) +
+                      " is not after the previous entry's " +
+                      std::to_string(s.schedule.back().tick) + ")");
+    }
+    ScheduledUpdate u = ParseUpdateBody(reader, entry, state);
+    u.tick = tick;
+    u.sequence = static_cast<std::uint32_t>(k + 1);
+    ApplyUpdate(u, state);
+    s.schedule.push_back(std::move(u));
+  }
+}
+
 Scenario ParseChecked(const Reader& reader, const YAML::Node& root) {
   Scenario s;
   Nodes nodes;
   nodes.root = root;
   const Map top = reader.Fields(root, "",
                                 {"name", "model", "controller", "parameters", "limits", "guard",
-                                 "rate", "integration_step", "duration", "robots"});
+                                 "rate", "integration_step", "duration", "robots", "schedule"});
   s.name = reader.String(top.Required("name"), "name");
   ParseKinds(reader, top, s);
   ParseParameters(reader, top, s, nodes);
@@ -354,6 +559,7 @@ Scenario ParseChecked(const Reader& reader, const YAML::Node& root) {
   ParseRobots(reader, top, s, nodes);
   CheckStartSpacing(reader, s, nodes);
   CheckStartConnectivity(reader, s, nodes);
+  ParseSchedule(reader, top, s, nodes);
   return s;
 }
 
@@ -372,6 +578,18 @@ Scenario Parse(const Reader& reader, const YAML::Node& root) {
 
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& source_name) {
   return Parse(Reader(source_name), Reader::LoadText(yaml_text, source_name));
+}
+
+ScheduledUpdate LoadUpdateText(const std::string& yaml_text, const std::string& source_name,
+                               const Scenario& scenario) {
+  const Reader reader(source_name);
+  const YAML::Node root = Reader::LoadText(yaml_text, source_name);
+  try {
+    return ParseUpdateBody(reader, reader.Fields(root, "", {"goals", "formation", "gains"}),
+                           scenario);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(reader.file(), "", "", "invalid YAML: " + e.msg);
+  }
 }
 
 Scenario LoadScenarioFile(const std::string& path) {

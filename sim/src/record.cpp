@@ -201,6 +201,15 @@ Summary SummaryBuilder::Finish() const {
   return s;
 }
 
+std::vector<UpdateMark> UpdateMarks(const LiveScenario& live) {
+  std::vector<UpdateMark> marks;
+  for (const LiveScenario::Applied& a : live.applied()) {
+    marks.push_back({a.update.sequence, a.at_tick, static_cast<int>(a.update.goals.size()),
+                     a.update.controller.has_value() || a.update.unicycle.has_value()});
+  }
+  return marks;
+}
+
 double DistanceToConvexHull(const Eigen::Vector2d& point,
                             const std::vector<Eigen::Vector2d>& hull_points) {
   namespace bg = boost::geometry;
@@ -252,6 +261,14 @@ std::string SummaryJson(const Summary& s, const Scenario& scenario) {
   j["chatter"] = Number(s.chatter_mps);
   j["tail_max_speed"] = Number(s.tail_max_speed_mps);
   j["settled"] = s.settled;
+  j["updates"] = nlohmann::json::array();
+  for (const UpdateMark& u : s.updates) {
+    j["updates"].push_back({{"sequence", u.sequence},
+                            {"tick", u.tick},
+                            {"t_s", static_cast<double>(u.tick) * scenario.TickPeriod()},
+                            {"goals", u.goals},
+                            {"gains", u.gains}});
+  }
   return j.dump(2);
 }
 

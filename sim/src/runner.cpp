@@ -1,15 +1,21 @@
 #include "swarm/sim/runner.hpp"
 
+#include "swarm/core/schedule.hpp"
+
 namespace swarm::sim {
 
-Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progress& progress) {
-  SummaryBuilder summary(scenario);
-  SwarmState state = InitialState(scenario);
-  const std::int64_t total = scenario.TickCount();
-  const int n = static_cast<int>(scenario.robots.size());
-  std::vector<Command> commands(scenario.robots.size());
+Summary RunReference(const Scenario& base, const TickSink& sink, const Progress& progress) {
+  // The goals and gains of tick k: the schedule's updates due by k applied (as every process
+  // of a distributed run does), so the summary's goal errors are the final goals'.
+  LiveScenario live(base);
+  SummaryBuilder summary(live.current());
+  SwarmState state = InitialState(base);
+  const std::int64_t total = base.TickCount();
+  const int n = static_cast<int>(base.robots.size());
+  std::vector<Command> commands(base.robots.size());
 
   for (std::int64_t k = 0; k <= total; ++k) {
+    const Scenario& scenario = live.Advance(k);
     const Positions x = PositionsOf(state.poses);
     const ConnectivityTerms terms = ComputeConnectivityTerms(x, scenario.controller);
     // The coordinator's swarm-wide factor, then each agent's own command scaled by it.
@@ -39,7 +45,9 @@ Summary RunReference(const Scenario& scenario, const TickSink& sink, const Progr
     if (sink) sink(record);
     if (progress && !progress(k, total)) break;
   }
-  return summary.Finish();
+  Summary out = summary.Finish();
+  out.updates = UpdateMarks(live);
+  return out;
 }
 
 Summary SimulateToDirectory(const Scenario& scenario, const std::filesystem::path& out_dir,

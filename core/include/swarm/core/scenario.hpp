@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "swarm/core/controller.hpp"
@@ -32,7 +33,22 @@ struct RobotSpec {
   std::optional<ScriptedMotion> script;   ///< Scripted robots run no controller.
 };
 
-/// A whole run: robots, model, controller and timing. Immutable once validated.
+/// One validated change of goals and gains at a tick (a scenario's `schedule:` entry or a live
+/// `swarm set`; core/include/swarm/core/schedule.hpp applies them), resolved against the
+/// scenario as it stands at its tick: whole new parameter sets rather than deltas, so applying
+/// one needs no further check and cannot fail half way.
+struct ScheduledUpdate {
+  std::int64_t tick = 0;       ///< First tick computed with the change (0 .. TickCount()).
+  std::uint32_t sequence = 0;  ///< 1, 2, ... in schedule order (a live update: the sender's).
+  /// (scenario index, new goal x_kd in the world frame, metres) for each robot whose goal
+  /// changes; every index names a controlled (not scripted) robot.
+  std::vector<std::pair<int, Eigen::Vector2d>> goals;
+  std::optional<ControllerParams> controller;  ///< New gains and radii (the law stays).
+  std::optional<UnicycleGains> unicycle;       ///< New kp, ktheta.
+};
+
+/// A whole run: robots, model, controller and timing. Immutable once validated (the goals and
+/// gains a process computes with change only through LiveScenario).
 struct Scenario {
   std::string name;
   std::vector<RobotSpec> robots;
@@ -45,6 +61,8 @@ struct Scenario {
   double tick_rate_hz = 100.0;                            ///< Control (and pose) rate.
   double integration_step_s = 0.01;  ///< World integration step; divides the tick period.
   double duration_s = 10.0;
+  /// Changes of goals and gains during the run, by strictly increasing tick.
+  std::vector<ScheduledUpdate> schedule;
 
   /// Seconds between ticks.
   double TickPeriod() const { return 1.0 / tick_rate_hz; }

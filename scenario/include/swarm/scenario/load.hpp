@@ -50,7 +50,25 @@
 ///     start: [1.2, 0.0, 1.5708]
 ///     motion: {v: 0.3, omega: 0.25} # optional scripted motion, both keys required;
 ///                                   #   {v: 0, omega: 0} holds the robot still
+/// schedule:                         # optional sequence of updates (core/schedule.hpp), by
+///                                   #   strictly increasing tick; each applies from its tick on
+///   - time: 20.0                    # s, 0 .. duration: tick = round(time x rate); or
+///                                   #   tick: 2000 (0 .. ticks of the run); exactly one of them
+///     formation: {kind: line, spacing: 1.0, center: [0, 0], angle: 0}
+///                                   # new goals for the controlled robots, in file order:
+///                                   #   line: spacing > 0 apart through center (default
+///                                   #   [0, 0]) along angle (rad, default 0);
+///                                   #   square: {kind: square, side: S, center: C} corners
+///                                   #   counter-clockwise from (+S/2, +S/2), 4 robots exactly
+///     goals:                        # or new goals by id (not with formation): known ids,
+///       - {id: 1, goal: [1.5, 0.0]} #   not scripted, each once
+///     gains: {kf: 2.0, alpha_bar: 1.5}
+///                                   # any keys of parameters; the resulting set is checked as
+///                                   #   parameters are (and alpha + guard margin < alpha_bar)
 /// @endcode
+///
+/// Each entry needs goals, formation or gains, and is checked against the scenario as the
+/// entries before it left it; one bad entry refuses the whole file.
 ///
 /// Further rules: a robot may not have both goal and motion; a single integrator's scripted
 /// motion must have omega = 0 (it moves along its start heading); start positions must be more
@@ -85,5 +103,12 @@ Scenario LoadScenarioFile(const std::string& path);
 
 /// Same, from YAML text; `source_name` is used as the file name in messages.
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& source_name);
+
+/// A live update (`swarm set`, swarm/update): a mapping with the keys of a schedule entry but
+/// the time (goals | formation, gains), checked as a schedule entry against `scenario` as it
+/// stands when the update applies. Throws ScenarioError naming `source_name`; the returned
+/// update has tick and sequence 0 (the caller sets them).
+ScheduledUpdate LoadUpdateText(const std::string& yaml_text, const std::string& source_name,
+                               const Scenario& scenario);
 
 }  // namespace swarm

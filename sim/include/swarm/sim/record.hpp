@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/core/scenario.hpp"
+#include "swarm/core/schedule.hpp"
 
 namespace swarm::sim {
 
@@ -65,6 +66,17 @@ class CsvLogWriter {
 };
 
 /// The run's summary, as written to summary.json.
+/// One update of goals or gains as the run applied it (core/schedule.hpp).
+struct UpdateMark {
+  std::uint32_t sequence = 0;  ///< The update's sequence number.
+  std::int64_t tick = 0;       ///< First tick computed with it.
+  int goals = 0;               ///< Robots whose goal it changed.
+  bool gains = false;          ///< Whether it changed the gains.
+};
+
+/// The marks of the updates `live` applied, in order.
+std::vector<UpdateMark> UpdateMarks(const LiveScenario& live);
+
 struct Summary {
   std::int64_t ticks = 0;   ///< Rows logged.
   double duration_s = 0.0;  ///< Simulated time of the last row.
@@ -101,6 +113,8 @@ struct Summary {
   double chatter_mps = 0.0;         ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
   double tail_max_speed_mps = 0.0;  ///< Largest controlled |u| in the tail, m/s.
   bool settled = false;             ///< tail_max_speed_mps < kSettledSpeedMps.
+  /// Goal and gain updates applied during the run (schedule: entries and live `swarm set`s).
+  std::vector<UpdateMark> updates;
 };
 
 /// A run has settled when no controlled robot moves faster than this (m/s) at any tick of the
