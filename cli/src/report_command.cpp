@@ -90,23 +90,35 @@ std::string Fixed(double v, int digits) {
   return buf;
 }
 
-// A copy of a shipped scenario with its top-level `duration:` capped (comments kept).
+// A copy of a shipped scenario with its top-level `duration:` capped (comments kept). A capped
+// copy drops its `schedule:` section: its updates would fall after the shortened run's end,
+// which the loader refuses.
 std::string CapDuration(const std::string& yaml, double cap_s, const fs::path& file) {
   static const std::regex kDuration(R"(^duration:\s*([-+0-9.eE]+)(.*)$)");
   std::istringstream in(yaml);
   std::ostringstream out;
   bool found = false;
+  bool capped = false;
+  bool in_schedule = false;
+  std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
     if (std::regex_match(line, m, kDuration)) {
       found = true;
       const double d = std::stod(m[1].str());
-      if (d > cap_s)
+      if (d > cap_s) {
         line = "duration: " + Fixed(cap_s, 1) + "  # --quick: capped from " + m[1].str();
+        capped = true;
+      }
     }
+    lines.push_back(line);
+  }
+  for (const std::string& line : lines) {
+    const bool top_level = !line.empty() && line[0] != ' ' && line[0] != '#';
+    if (top_level) in_schedule = capped && line.rfind("schedule:", 0) == 0;
+    if (in_schedule) continue;
     out << line << '\n';
   }
-  if (!found) throw std::runtime_error(file.string() + ": no top-level 'duration:' line to cap");
   return "# Shortened copy of " + file.string() + " for `swarm report --quick`.\n" + out.str();
 }
 

@@ -100,7 +100,7 @@ struct ParameterSet {
 ParameterSet ReadParameters(const Reader& reader, const Map& params, const Scenario* current) {
   const auto read = [&](const char* key, double now) {
     if (current == nullptr || params.Has(key)) return ReadValue(reader, params, key);
-    return Value{now, YAML::Node(), std::string("parameters.") + key};
+    return Value{now, YAML::Node(YAML::NodeType::Undefined), std::string("parameters.") + key};
   };
   const ControllerParams c = current ? current->controller : ControllerParams{};
   ParameterSet p{read("kc", c.gains.kc),
@@ -122,7 +122,7 @@ ParameterSet ReadParameters(const Reader& reader, const Map& params, const Scena
       v = ReadValue(reader, params, key);
     } else if (current != nullptr && unicycle) {
       v = Value{std::string(key) == "kp" ? current->unicycle.kp : current->unicycle.ktheta,
-                YAML::Node(), std::string("parameters.") + key};
+                YAML::Node(YAML::NodeType::Undefined), std::string("parameters.") + key};
     }
   }
   return p;

@@ -1,4 +1,4 @@
-// A lockstep run of every shipped scenario as separate processes (`swarm run --lockstep`)
+// A lockstep run of every shipped scenario (a scheduled one, experiment2_reform, included) as separate processes (`swarm run --lockstep`)
 // writes the log.csv `swarm sim` writes, byte for byte (every tick, every column: poses, v, omega,
 // lambda2, D), and so the in-process reference runner's trajectory at every tick.
 
@@ -77,7 +77,8 @@ INSTANTIATE_TEST_SUITE_P(
                       LockstepCase{"motivating_bounded", 161}, LockstepCase{"experiment1", 162},
                       LockstepCase{"experiment2", 163}, LockstepCase{"experiment3", 164},
                       LockstepCase{"experiment4", 165}, LockstepCase{"crossing", 166},
-                      LockstepCase{"disconnected_goals", 167}),
+                      LockstepCase{"disconnected_goals", 167},
+                      LockstepCase{"experiment2_reform", 226}),
     [](const auto& info) { return info.param.scenario; });
 
 }  // namespace

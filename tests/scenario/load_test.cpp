@@ -1,5 +1,7 @@
 #include "swarm/scenario/load.hpp"
 
+#include "swarm/core/schedule.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -555,6 +557,161 @@ TEST(LoadScenario, InvalidUtf8IsAnErrorAtLoad) {
   EXPECT_EQ(e.line(), 1);
   EXPECT_EQ(e.column(), 10);
   EXPECT_EQ(e.problem(), "is not valid UTF-8");
+}
+
+}  // namespace
+}  // namespace swarm
+
+// ---------------------------------------------------------------------------------------------
+// schedule: updates of goals and gains (core/schedule.hpp)
+
+namespace swarm {
+namespace {
+
+/// kFixture with a schedule section appended (its first line is line 33).
+std::string WithSchedule(const std::string& schedule) { return kFixture + "schedule:\n" + schedule; }
+
+TEST(LoadSchedule, EntriesResolveInOrderAgainstTheScenarioAsItStands) {
+  const Scenario s = LoadScenarioText(WithSchedule(R"(  - time: 10
+    goals: [{id: 7, goal: [2.0, 3.0]}]
+  - tick: 2000
+    gains: {kf: 2.5, rho1: 0.9}
+  - time: 30
+    formation: {kind: line, spacing: 1.0, center: [1.0, -1.0], angle: 1.5707963267948966}
+    gains: {rho2: 2.0, kp: 3.0}
+)"),
+                                      kSource);
+  ASSERT_EQ(s.schedule.size(), 3u);
+  EXPECT_EQ(s.schedule[0].tick, 1000);
+  EXPECT_EQ(s.schedule[0].sequence, 1u);
+  ASSERT_EQ(s.schedule[0].goals.size(), 1u);
+  EXPECT_EQ(s.schedule[0].goals[0].first, 2);  // id 7 is robots[2]
+  EXPECT_EQ(s.schedule[0].goals[0].second, Eigen::Vector2d(2.0, 3.0));
+  EXPECT_FALSE(s.schedule[0].controller);
+  // Gains: the whole set, changed keys new and the rest as the scenario had them.
+  EXPECT_EQ(s.schedule[1].tick, 2000);
+  ASSERT_TRUE(s.schedule[1].controller);
+  EXPECT_EQ(s.schedule[1].controller->gains.kf, 2.5);
+  EXPECT_EQ(s.schedule[1].controller->gains.kc, 1.0);
+  EXPECT_EQ(s.schedule[1].controller->bump.rho1_m, 0.9);
+  EXPECT_EQ(s.schedule[1].controller->bump.rho2_m, 2.3);
+  ASSERT_TRUE(s.schedule[1].unicycle);
+  EXPECT_EQ(s.schedule[1].unicycle->kp, 2.0);
+  // The third builds on the second (kf 2.5, rho1 0.9 kept); the line covers the two controlled
+  // robots (id 4 is scripted), in file order, spacing 1 m along +y through (1, -1).
+  EXPECT_EQ(s.schedule[2].controller->gains.kf, 2.5);
+  EXPECT_EQ(s.schedule[2].controller->bump.rho1_m, 0.9);
+  EXPECT_EQ(s.schedule[2].controller->bump.rho2_m, 2.0);
+  EXPECT_EQ(s.schedule[2].unicycle->kp, 3.0);
+  ASSERT_EQ(s.schedule[2].goals.size(), 2u);
+  EXPECT_EQ(s.schedule[2].goals[0].first, 0);
+  EXPECT_EQ(s.schedule[2].goals[1].first, 2);
+  EXPECT_NEAR(s.schedule[2].goals[0].second.x(), 1.0, 1e-12);
+  EXPECT_NEAR(s.schedule[2].goals[0].second.y(), -1.5, 1e-12);
+  EXPECT_NEAR(s.schedule[2].goals[1].second.y(), -0.5, 1e-12);
+  // The scenario itself keeps its own goals and gains.
+  EXPECT_EQ(s.controller.gains.kf, 1.0);
+  EXPECT_FALSE(s.robots[2].goal_m);
+}
+
+TEST(LoadSchedule, LiveScenarioSwitchesAtTheTickAndKeepsTheBase) {
+  const Scenario s = LoadScenarioText(WithSchedule(R"(  - tick: 5
+    goals: [{id: 1, goal: [4.0, 0.0]}]
+    gains: {ka: 0.5}
+  - tick: 9
+    gains: {ka: 0.25}
+)"),
+                                      kSource);
+  LiveScenario live(s);
+  for (std::int64_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(*live.Advance(k).robots[0].goal_m, Eigen::Vector2d(1.0, 1.0)) << k;
+    EXPECT_EQ(live.current().controller.gains.ka, 1.0) << k;
+  }
+  EXPECT_EQ(*live.Advance(5).robots[0].goal_m, Eigen::Vector2d(4.0, 0.0));
+  EXPECT_EQ(live.current().controller.gains.ka, 0.5);
+  // A skipped tick (a real-time reader with depth 1) still applies what was due, in order.
+  EXPECT_EQ(live.Advance(12).controller.gains.ka, 0.25);
+  ASSERT_EQ(live.applied().size(), 2u);
+  EXPECT_EQ(live.applied()[0].at_tick, 5);
+  EXPECT_EQ(live.applied()[1].at_tick, 12);
+  EXPECT_EQ(live.applied()[1].update.sequence, 2u);
+  // A live update added for a tick already passed applies on the next Advance.
+  ScheduledUpdate late = LoadUpdateText("gains: {kc: 0.5}\n", "set", live.current());
+  late.tick = 10;
+  late.sequence = 7;
+  live.Add(late);
+  EXPECT_EQ(live.Advance(13).controller.gains.kc, 0.5);
+  EXPECT_EQ(live.applied().back().at_tick, 13);
+  EXPECT_EQ(live.current().controller.gains.ka, 0.25);  // the update changed kc alone
+}
+
+TEST(LoadSchedule, BadEntriesRefuseTheFileNamingFieldAndLine) {
+  // Line 33 is "schedule:", 34 the first entry.
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {rho1: 2.5}}\n"),
+                        "schedule[0].gains.rho1", "2.5", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {rho2: 0.5}}\n"),
+                        "schedule[0].gains.rho2", "0.5", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {r: 1.5}}\n"), "schedule[0].gains.r",
+                        "1.5", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {R: 0.3}}\n"), "schedule[0].gains.R",
+                        "0.3", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {alpha_bar: 0}}\n"),
+                        "schedule[0].gains.alpha_bar", "0", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {kf: -1}}\n"), "schedule[0].gains.kf",
+                        "-1", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {kq: 1}}\n"), "schedule[0].gains.kq",
+                        "1", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 9, goal: [0, 0]}]}\n"),
+                        "schedule[0].goals[0].id", "9", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 4, goal: [0, 0]}]}\n"),
+                        "schedule[0].goals[0].id", "4", 34);
+  EXPECT_SCENARIO_ERROR(
+      WithSchedule("  - {time: 10, goals: [{id: 1, goal: [0, 0]}, {id: 1, goal: [1, 1]}]}\n"),
+      "schedule[0].goals[1].id", "1", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 1, goal: [.nan, 0]}]}\n"),
+                        "schedule[0].goals[0].goal[0]", ".nan", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 61, gains: {kf: 2}}\n"), "schedule[0].time", "61",
+                        34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 20, gains: {kf: 2}}\n  - {tick: 2000, gains: "
+                                     "{kf: 3}}\n"),
+                        "schedule[1]", "2000", 35);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {formation: {kind: line, spacing: 1}}\n"),
+                        "schedule[0].time", "", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 1}\n"), "schedule[0].goals", "", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 1, formation: {kind: square, side: 2}}\n"),
+                        "schedule[0].formation", "{kind: square, side: 2}", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 1, formation: {kind: circle}}\n"),
+                        "schedule[0].formation.kind", "circle", 34);
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 1, formation: {kind: line, spacing: 0}}\n"),
+                        "schedule[0].formation.spacing", "0", 34);
+  // Checked against the scenario as the entries before left it: rho1 0.9 is fine at first, but
+  // not once an earlier entry brought rho2 down to 0.8.
+  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 1, gains: {rho1: 0.5, rho2: 0.8}}\n"
+                                     "  - {time: 2, gains: {rho1: 0.9}}\n"),
+                        "schedule[1].gains.rho1", "0.9", 35);
+}
+
+TEST(LoadSchedule, LiveUpdatesAreCheckedAsScheduleEntries) {
+  const Scenario s = LoadScenarioText(kFixture, kSource);
+  const ScheduledUpdate u = LoadUpdateText("formation: {kind: line, spacing: 2}\n", "set", s);
+  EXPECT_EQ(u.goals.size(), 2u);
+  EXPECT_FALSE(u.controller);
+  try {
+    LoadUpdateText("gains: {rho1: 3.0}\n", "swarm/update #3", s);
+    ADD_FAILURE() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.field(), "gains.rho1");
+    EXPECT_NE(std::string(e.what()).find("swarm/update #3:1:"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find("rho2 (2.3)"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(LoadUpdateText("time: 3\ngains: {kf: 1}\n", "set", s), ScenarioError);
+  EXPECT_THROW(LoadUpdateText("{}\n", "set", s), ScenarioError);
+}
+
+TEST(LoadSchedule, GuardMarginStaysBelowANewAlphaBar) {
+  const std::string guarded = With("rate: 100\n", "guard: {margin: 0.5}\nrate: 100\n");
+  EXPECT_SCENARIO_ERROR(guarded + "schedule:\n  - {time: 1, gains: {alpha_bar: 0.4}}\n",
+                        "schedule[0].gains.alpha_bar", "0.4", 35);
 }
 
 }  // namespace

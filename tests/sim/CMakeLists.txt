@@ -15,3 +15,7 @@ swarm_add_gtest(sim_record_test
   SOURCES record_test.cpp
   LIBS swarm::sim nlohmann_json::nlohmann_json
   LABELS quick)
+swarm_add_gtest(sim_schedule_test
+  SOURCES schedule_test.cpp
+  LIBS swarm::sim swarm::scenario
+  LABELS quick)
