@@ -205,11 +205,19 @@ def fig4(runs, out):
     return True
 
 
+def mark_updates(ax, run):
+    """A vertical line at each goal/gain update the run applied (summary.json "updates")."""
+    for k, u in enumerate(run.value("updates") or []):
+        ax.axvline(u["t_s"], color="tab:purple", ls="-.", lw=1.0,
+                   label="update (goals/gains)" if k == 0 else None)
+
+
 def plot_det_m(ax, run, title):
     """det M over time with the alpha_bar line (Fig. 4b and 5a)."""
     abar = run.params["alpha_bar"]
     ax.plot(run.log["t"], run.log["det_m"], color="black", label=r"$\det M$")
     ax.axhline(abar, color="red", ls="--", label=rf"$\bar\alpha$ = {fmt(abar)}")
+    mark_updates(ax, run)
     ax.set_xlabel("t [s]")
     ax.set_ylabel(r"$\det M$")
     ax.set_title(title, fontsize=10)
@@ -241,6 +249,10 @@ def connectivity_figure(run, out):
     fig, axes = plt.subplots(2, 1, figsize=(8, 5.5), sharex=True)
     axes[0].plot(log["t"], log["lambda2"], color="tab:blue")
     axes[0].axhline(0, color="black", lw=0.8)
+    for ax in axes:
+        mark_updates(ax, run)
+    if run.value("updates"):
+        axes[0].legend(fontsize=8)
     axes[0].set_ylabel(r"$\lambda_2(L)$")
     axes[0].set_title(f"{run.name}: connectivity and closest pair", fontsize=10)
     axes[0].grid(alpha=0.3)

@@ -151,3 +151,42 @@ TEST(ViewMessages, EveryChannelIsJsonOfTheModel) {
 
 }  // namespace
 }  // namespace swarm::view
+
+namespace swarm::view {
+namespace {
+
+TEST(ViewModel, ShowsAScheduledUpdatesGoalsFromItsTickOn) {
+  const Scenario s = LoadScenarioText(R"(name: line
+model: single_integrator
+controller: bounded
+parameters: {kc: 1.0, kf: 1.0, ka: 0.1, alpha: 0.0, alpha_bar: 1.0, rho1: 0.7, rho2: 2.3, R: 0.7, r: 0.4}
+rate: 100
+duration: 10
+robots:
+  - {id: 1, start: [0.0, 0.0, 0.0], goal: [1.0, 1.0]}
+  - {id: 2, start: [0.5, 0.0, 0.0], goal: [2.0, 1.0]}
+  - {id: 5, start: [2.0, 0.0, 0.0], motion: {v: 0.0, omega: 0.0}}
+schedule:
+  - {tick: 50, goals: [{id: 2, goal: [8.0, -3.0]}]}
+)",
+                                      "line");
+  ViewModel m(s);
+  // The arena holds the scheduled goal from the start.
+  EXPECT_GE(m.arena().max_x_m, 8.0);
+  EXPECT_LE(m.arena().min_y_m, -3.0);
+  m.OnPoseFrame(Frame(49, Start()), 0);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
+  m.OnPoseFrame(Frame(50, Start()), 10 * kMs);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(8.0, -3.0));
+  EXPECT_EQ(*m.robots()[0].goal_m, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_FALSE(m.robots()[2].goal_m);
+  // The scene's goal spheres are the new goals.
+  const std::string scene = json::parse(ChannelMessage(kSceneChannel, m, 0, 0)).dump();
+  EXPECT_NE(scene.find(R"("position":{"x":8,"y":-3,"z":0})"), std::string::npos) << scene;
+  // A new run on the domain (ticks back to 0) starts from the scenario's goals again.
+  m.OnPoseFrame(Frame(0, Start()), 20 * kMs);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
+}
+
+}  // namespace
+}  // namespace swarm::view

@@ -24,6 +24,7 @@ void Include(Arena& a, double x, double y, double margin) {
 
 ViewModel::ViewModel(const Scenario& scenario, double command_timeout_s)
     : scenario_(&scenario),
+      live_(scenario),
       ids_(scenario),
       timeout_ticks_(
           static_cast<std::uint64_t>(std::llround(command_timeout_s * scenario.tick_rate_hz))) {
@@ -41,6 +42,9 @@ ViewModel::ViewModel(const Scenario& scenario, double command_timeout_s)
     Include(arena_, r.start.x_m, r.start.y_m, margin);
     if (r.goal_m) Include(arena_, r.goal_m->x(), r.goal_m->y(), margin);
   }
+  for (const ScheduledUpdate& u : scenario.schedule) {
+    for (const auto& [k, g] : u.goals) Include(arena_, g.x(), g.y(), margin);
+  }
 }
 
 void ViewModel::OnPoseFrame(const msg::PoseFrame& frame, std::int64_t mono_ns) {
@@ -52,7 +56,11 @@ void ViewModel::OnPoseFrame(const msg::PoseFrame& frame, std::int64_t mono_ns) {
     end_tick_.reset();
     recent_.clear();
     for (RobotState& robot : robots_) robot.command_tick.reset();
+    live_ = LiveScenario(*scenario_);
   }
+  // The goals of this tick: a scheduled update shows its new goals from its tick on.
+  const Scenario& now = live_.Advance(static_cast<std::int64_t>(r.tick));
+  for (std::size_t k = 0; k < robots_.size(); ++k) robots_[k].goal_m = now.robots[k].goal_m;
   dropped_ += static_cast<std::uint64_t>(r.dropped_nonfinite + r.dropped_unknown_id);
   for (std::size_t k = 0; k < robots_.size(); ++k) {
     robots_[k].invalid = !r.present[k];

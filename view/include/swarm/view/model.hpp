@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "swarm/core/scenario.hpp"
+#include "swarm/core/schedule.hpp"
 #include "swarm/msg/messages.hpp"
 
 namespace swarm::view {
@@ -99,6 +100,7 @@ class ViewModel {
   void UpdateStale();
 
   const Scenario* scenario_;
+  LiveScenario live_;  ///< The goals as of the newest frame (the scenario's schedule applied).
   IdIndex ids_;
   std::uint64_t timeout_ticks_;
   std::vector<RobotState> robots_;
