@@ -1,6 +1,7 @@
-// A lockstep run of every shipped scenario (a scheduled one, experiment2_reform, included) as separate processes (`swarm run --lockstep`)
-// writes the log.csv `swarm sim` writes, byte for byte (every tick, every column: poses, v, omega,
-// lambda2, D), and so the in-process reference runner's trajectory at every tick.
+// A lockstep run of every shipped scenario (a scheduled one, experiment2_reform, included) as
+// separate processes (`swarm run --lockstep`) writes the log.csv `swarm sim` writes, byte for byte
+// (every tick, every column: poses, v, omega, lambda2, D), and so the in-process reference runner's
+// trajectory at every tick.
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,5 @@
 #include "swarm/scenario/load.hpp"
 
-#include "swarm/core/schedule.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <string>
+
+#include "swarm/core/schedule.hpp"
 
 namespace swarm {
 namespace {
@@ -569,7 +569,9 @@ namespace swarm {
 namespace {
 
 /// kFixture with a schedule section appended (its first line is line 33).
-std::string WithSchedule(const std::string& schedule) { return kFixture + "schedule:\n" + schedule; }
+std::string WithSchedule(const std::string& schedule) {
+  return kFixture + "schedule:\n" + schedule;
+}
 
 TEST(LoadSchedule, EntriesResolveInOrderAgainstTheScenarioAsItStands) {
   const Scenario s = LoadScenarioText(WithSchedule(R"(  - time: 10
@@ -646,32 +648,36 @@ TEST(LoadSchedule, LiveScenarioSwitchesAtTheTickAndKeepsTheBase) {
 }
 
 TEST(LoadSchedule, BadEntriesRefuseTheFileNamingFieldAndLine) {
-  // Line 33 is "schedule:", 34 the first entry.
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {rho1: 2.5}}\n"),
-                        "schedule[0].gains.rho1", "2.5", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {rho2: 0.5}}\n"),
-                        "schedule[0].gains.rho2", "0.5", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {r: 1.5}}\n"), "schedule[0].gains.r",
-                        "1.5", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {R: 0.3}}\n"), "schedule[0].gains.R",
-                        "0.3", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {alpha_bar: 0}}\n"),
-                        "schedule[0].gains.alpha_bar", "0", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {kf: -1}}\n"), "schedule[0].gains.kf",
-                        "-1", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, gains: {kq: 1}}\n"), "schedule[0].gains.kq",
-                        "1", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 9, goal: [0, 0]}]}\n"),
-                        "schedule[0].goals[0].id", "9", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 4, goal: [0, 0]}]}\n"),
-                        "schedule[0].goals[0].id", "4", 34);
-  EXPECT_SCENARIO_ERROR(
-      WithSchedule("  - {time: 10, goals: [{id: 1, goal: [0, 0]}, {id: 1, goal: [1, 1]}]}\n"),
-      "schedule[0].goals[1].id", "1", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 10, goals: [{id: 1, goal: [.nan, 0]}]}\n"),
-                        "schedule[0].goals[0].goal[0]", ".nan", 34);
-  EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 61, gains: {kf: 2}}\n"), "schedule[0].time", "61",
-                        34);
+  // One entry each, on line 34 (line 33 is "schedule:"): the entry, the field, the value.
+  const struct {
+    const char* entry;
+    const char* field;
+    const char* value;
+  } kBad[] = {
+      {"{time: 10, gains: {rho1: 2.5}}", "schedule[0].gains.rho1", "2.5"},
+      {"{time: 10, gains: {rho2: 0.5}}", "schedule[0].gains.rho2", "0.5"},
+      {"{time: 10, gains: {r: 1.5}}", "schedule[0].gains.r", "1.5"},
+      {"{time: 10, gains: {R: 0.3}}", "schedule[0].gains.R", "0.3"},
+      {"{time: 10, gains: {alpha_bar: 0}}", "schedule[0].gains.alpha_bar", "0"},
+      {"{time: 10, gains: {kf: -1}}", "schedule[0].gains.kf", "-1"},
+      {"{time: 10, gains: {kq: 1}}", "schedule[0].gains.kq", "1"},
+      {"{time: 10, goals: [{id: 9, goal: [0, 0]}]}", "schedule[0].goals[0].id", "9"},
+      {"{time: 10, goals: [{id: 4, goal: [0, 0]}]}", "schedule[0].goals[0].id", "4"},
+      {"{time: 10, goals: [{id: 1, goal: [0, 0]}, {id: 1, goal: [1, 1]}]}",
+       "schedule[0].goals[1].id", "1"},
+      {"{time: 10, goals: [{id: 1, goal: [.nan, 0]}]}", "schedule[0].goals[0].goal[0]", ".nan"},
+      {"{time: 61, gains: {kf: 2}}", "schedule[0].time", "61"},
+      {"{formation: {kind: line, spacing: 1}}", "schedule[0].time", ""},
+      {"{time: 1}", "schedule[0].goals", ""},
+      {"{time: 1, formation: {kind: square, side: 2}}", "schedule[0].formation",
+       "{kind: square, side: 2}"},
+      {"{time: 1, formation: {kind: circle}}", "schedule[0].formation.kind", "circle"},
+      {"{time: 1, formation: {kind: line, spacing: 0}}", "schedule[0].formation.spacing", "0"},
+  };
+  for (const auto& bad : kBad) {
+    EXPECT_SCENARIO_ERROR(WithSchedule(std::string("  - ") + bad.entry + "\n"), bad.field,
+                          bad.value, 34);
+  }
   EXPECT_SCENARIO_ERROR(WithSchedule("  - {time: 20, gains: {kf: 2}}\n  - {tick: 2000, gains: "
                                      "{kf: 3}}\n"),
                         "schedule[1]", "2000", 35);

@@ -19,8 +19,7 @@ namespace {
 using nlohmann::json;
 
 /// Three single integrators on a line: 1 and 2 within rho1, 2 and 3 in transition; 3 scripted.
-Scenario Line() {
-  return LoadScenarioText(R"(name: line
+const std::string kLineYaml = R"(name: line
 model: single_integrator
 controller: bounded
 parameters: {kc: 1.0, kf: 1.0, ka: 0.1, alpha: 0.0, alpha_bar: 1.0, rho1: 0.7, rho2: 2.3, R: 0.7, r: 0.4}
@@ -30,9 +29,9 @@ robots:
   - {id: 1, start: [0.0, 0.0, 0.0], goal: [1.0, 1.0]}
   - {id: 2, start: [0.5, 0.0, 0.0], goal: [2.0, 1.0]}
   - {id: 5, start: [2.0, 0.0, 0.0], motion: {v: 0.0, omega: 0.0}}
-)",
-                          "line");
-}
+)";
+
+Scenario Line() { return LoadScenarioText(kLineYaml, "line"); }
 
 msg::PoseFrame Frame(std::uint64_t tick, std::vector<swarm_msg_RobotPose> poses) {
   return msg::PoseFrame{tick, static_cast<std::int64_t>(tick) * 10'000'000, std::move(poses)};
@@ -156,20 +155,8 @@ namespace swarm::view {
 namespace {
 
 TEST(ViewModel, ShowsAScheduledUpdatesGoalsFromItsTickOn) {
-  const Scenario s = LoadScenarioText(R"(name: line
-model: single_integrator
-controller: bounded
-parameters: {kc: 1.0, kf: 1.0, ka: 0.1, alpha: 0.0, alpha_bar: 1.0, rho1: 0.7, rho2: 2.3, R: 0.7, r: 0.4}
-rate: 100
-duration: 10
-robots:
-  - {id: 1, start: [0.0, 0.0, 0.0], goal: [1.0, 1.0]}
-  - {id: 2, start: [0.5, 0.0, 0.0], goal: [2.0, 1.0]}
-  - {id: 5, start: [2.0, 0.0, 0.0], motion: {v: 0.0, omega: 0.0}}
-schedule:
-  - {tick: 50, goals: [{id: 2, goal: [8.0, -3.0]}]}
-)",
-                                      "line");
+  const Scenario s = LoadScenarioText(
+      kLineYaml + "schedule:\n  - {tick: 50, goals: [{id: 2, goal: [8.0, -3.0]}]}\n", "line");
   ViewModel m(s);
   // The arena holds the scheduled goal from the start.
   EXPECT_GE(m.arena().max_x_m, 8.0);
