@@ -107,8 +107,7 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
   // The goals and gains of this tick (schedule and live updates), as every agent uses them.
   const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(frame.tick));
   const Positions x = PositionsOf(frame.poses);
-  const CoordinatorTerms computed =
-      ComputeCoordinatorTerms(x, scenario.controller, lambda2_state_);
+  const CoordinatorTerms computed = ComputeCoordinatorTerms(x, scenario.controller, lambda2_state_);
   const ConnectivityTerms& terms = computed.terms;
   const double lambda2 = computed.lambda2;
   // The runner's decision for this tick, from the same poses and terms (docs/runtime.md).

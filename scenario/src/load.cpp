@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <initializer_list>
-#include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -46,7 +46,9 @@ std::optional<Value> ReadOptionalValue(const Reader& reader, const Map& map,
 
 /// The value as messages show it: as written, or the number when it comes from the scenario
 /// (a live update's unchanged parameter has no node).
-std::string Shown(const Value& v) { return v.node.IsDefined() ? Render(v.node) : FormatNumber(v.x); }
+std::string Shown(const Value& v) {
+  return v.node.IsDefined() ? Render(v.node) : FormatNumber(v.x);
+}
 
 void RequireAtLeast(const Reader& reader, const Value& v, double bound) {
   if (!(v.x >= bound)) {
@@ -114,8 +116,8 @@ ParameterSet ReadParameters(const Reader& reader, const Map& params, const Scena
                  read("r", c.avoidance.r_m),
                  std::nullopt,
                  std::nullopt};
-  const bool unicycle = (current ? current->model : RobotModel::kSingleIntegrator) ==
-                        RobotModel::kUnicycle;
+  const bool unicycle =
+      (current ? current->model : RobotModel::kSingleIntegrator) == RobotModel::kUnicycle;
   for (const char* key : {"ktheta", "kp"}) {
     std::optional<Value>& v = std::string(key) == "kp" ? p.kp : p.ktheta;
     if (params.Has(key)) {
@@ -388,12 +390,13 @@ std::vector<std::pair<int, Eigen::Vector2d>> ParseFormation(const Reader& reader
                                                             const Scenario& s) {
   const YAML::Node node = entry.Optional("formation");
   const std::string field = entry.Child("formation");
-  const Map f = reader.Fields(node, field, {"kind", "center", "side", "spacing", "angle"},
-                              entry.node());
+  const Map f =
+      reader.Fields(node, field, {"kind", "center", "side", "spacing", "angle"}, entry.node());
   const std::string kind = reader.OneOf(f.Required("kind"), f.Child("kind"), {"line", "square"});
   Eigen::Vector2d center(0.0, 0.0);
   if (f.Has("center")) {
-    const std::vector<double> c = reader.Numbers(f.Optional("center"), f.Child("center"), 2, "[x, y]");
+    const std::vector<double> c =
+        reader.Numbers(f.Optional("center"), f.Child("center"), 2, "[x, y]");
     center = {c[0], c[1]};
   }
   std::vector<int> controlled;
@@ -465,14 +468,15 @@ ScheduledUpdate ParseUpdateBody(const Reader& reader, const Map& entry, const Sc
   }
   if (entry.Has("goals") && entry.Has("formation")) {
     reader.Fail(entry.Optional("formation"), entry.Child("formation"),
-                Render(entry.Optional("formation")), "an update may not have both goals and formation");
+                Render(entry.Optional("formation")),
+                "an update may not have both goals and formation");
   }
   ScheduledUpdate u;
   if (entry.Has("goals")) u.goals = ParseGoals(reader, entry, s);
   if (entry.Has("formation")) u.goals = ParseFormation(reader, entry, s);
   if (entry.Has("gains")) {
-    const Map gains = reader.Fields(entry.Optional("gains"), entry.Child("gains"), kParameterKeys,
-                                    entry.node());
+    const Map gains =
+        reader.Fields(entry.Optional("gains"), entry.Child("gains"), kParameterKeys, entry.node());
     if (s.model != RobotModel::kUnicycle) {
       for (const char* key : {"ktheta", "kp"}) {
         if (gains.Has(key)) {
@@ -517,8 +521,9 @@ void ParseSchedule(const Reader& reader, const Map& top, Scenario& s, const Node
       at_node = entry.Optional("time");
       const double t = reader.Number(at_node, entry.Child("time"));
       if (!(t >= 0.0 && t <= s.duration_s)) {
-        reader.Fail(at_node, entry.Child("time"), Render(at_node),
-                    "must lie within the run, 0 .. duration (" + FormatNumber(s.duration_s) + " s)");
+        reader.Fail(
+            at_node, entry.Child("time"), Render(at_node),
+            "must lie within the run, 0 .. duration (" + FormatNumber(s.duration_s) + " s)");
       }
       tick = std::llround(t * s.tick_rate_hz);
     } else {
