@@ -104,7 +104,7 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
     if (!complete) return;
   }
 
-  // The goals and gains of this tick (schedule and live updates), as every agent uses them.
+  // The goals and gains of this tick (the scenario's schedule applied), as every agent uses them.
   const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(frame.tick));
   const Positions x = PositionsOf(frame.poses);
   const CoordinatorTerms computed = ComputeCoordinatorTerms(x, scenario.controller, lambda2_state_);

@@ -34,9 +34,9 @@ struct RobotSpec {
 };
 
 /// One validated change of goals and gains at a tick (a scenario's `schedule:` entry or a live
-/// `swarm set`; core/include/swarm/core/schedule.hpp applies them), resolved against the
-/// scenario as it stands at its tick: whole new parameter sets rather than deltas, so applying
-/// one needs no further check and cannot fail half way.
+/// update, for which no sender exists yet; core/include/swarm/core/schedule.hpp applies them),
+/// resolved against the scenario as it stands at its tick: whole new parameter sets rather than
+/// deltas, so applying one needs no further check and cannot fail half way.
 struct ScheduledUpdate {
   std::int64_t tick = 0;       ///< First tick computed with the change (0 .. TickCount()).
   std::uint32_t sequence = 0;  ///< 1, 2, ... in schedule order (a live update: the sender's).

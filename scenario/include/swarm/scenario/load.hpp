@@ -104,8 +104,8 @@ Scenario LoadScenarioFile(const std::string& path);
 /// Same, from YAML text; `source_name` is used as the file name in messages.
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& source_name);
 
-/// A live update (`swarm set`, swarm/update): a mapping with the keys of a schedule entry but
-/// the time (goals | formation, gains), checked as a schedule entry against `scenario` as it
+/// A live update (for a future `swarm set`; README): a mapping with the keys of a schedule entry
+/// but the time (goals | formation, gains), checked as a schedule entry against `scenario` as it
 /// stands when the update applies. Throws ScenarioError naming `source_name`; the returned
 /// update has tick and sequence 0 (the caller sets them).
 ScheduledUpdate LoadUpdateText(const std::string& yaml_text, const std::string& source_name,

@@ -113,7 +113,7 @@ struct Summary {
   double chatter_mps = 0.0;         ///< Mean |u(k) - u(k-1)| over tail ticks and robots, m/s.
   double tail_max_speed_mps = 0.0;  ///< Largest controlled |u| in the tail, m/s.
   bool settled = false;             ///< tail_max_speed_mps < kSettledSpeedMps.
-  /// Goal and gain updates applied during the run (schedule: entries and live `swarm set`s).
+  /// Goal and gain updates applied during the run (the schedule: entries).
   std::vector<UpdateMark> updates;
 };
 
