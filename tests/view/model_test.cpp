@@ -19,8 +19,7 @@ namespace {
 using nlohmann::json;
 
 /// Three single integrators on a line: 1 and 2 within rho1, 2 and 3 in transition; 3 scripted.
-Scenario Line() {
-  return LoadScenarioText(R"(name: line
+const std::string kLineYaml = R"(name: line
 model: single_integrator
 controller: bounded
 parameters: {kc: 1.0, kf: 1.0, ka: 0.1, alpha: 0.0, alpha_bar: 1.0, rho1: 0.7, rho2: 2.3, R: 0.7, r: 0.4}
@@ -30,9 +29,9 @@ robots:
   - {id: 1, start: [0.0, 0.0, 0.0], goal: [1.0, 1.0]}
   - {id: 2, start: [0.5, 0.0, 0.0], goal: [2.0, 1.0]}
   - {id: 5, start: [2.0, 0.0, 0.0], motion: {v: 0.0, omega: 0.0}}
-)",
-                          "line");
-}
+)";
+
+Scenario Line() { return LoadScenarioText(kLineYaml, "line"); }
 
 msg::PoseFrame Frame(std::uint64_t tick, std::vector<swarm_msg_RobotPose> poses) {
   return msg::PoseFrame{tick, static_cast<std::int64_t>(tick) * 10'000'000, std::move(poses)};
@@ -147,6 +146,33 @@ TEST(ViewMessages, EveryChannelIsJsonOfTheModel) {
   EXPECT_TRUE(scenario["robots"][2]["goal_m"].is_null());
   const json robots = json::parse(ChannelMessage(kRobotsChannel, m, 0, 0));
   EXPECT_EQ(robots["robots"][0]["v_mps"], 0.1);
+}
+
+}  // namespace
+}  // namespace swarm::view
+
+namespace swarm::view {
+namespace {
+
+TEST(ViewModel, ShowsAScheduledUpdatesGoalsFromItsTickOn) {
+  const Scenario s = LoadScenarioText(
+      kLineYaml + "schedule:\n  - {tick: 50, goals: [{id: 2, goal: [8.0, -3.0]}]}\n", "line");
+  ViewModel m(s);
+  // The arena holds the scheduled goal from the start.
+  EXPECT_GE(m.arena().max_x_m, 8.0);
+  EXPECT_LE(m.arena().min_y_m, -3.0);
+  m.OnPoseFrame(Frame(49, Start()), 0);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
+  m.OnPoseFrame(Frame(50, Start()), 10 * kMs);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(8.0, -3.0));
+  EXPECT_EQ(*m.robots()[0].goal_m, Eigen::Vector2d(1.0, 1.0));
+  EXPECT_FALSE(m.robots()[2].goal_m);
+  // The scene's goal spheres are the new goals.
+  const std::string scene = json::parse(ChannelMessage(kSceneChannel, m, 0, 0)).dump();
+  EXPECT_NE(scene.find(R"("position":{"x":8,"y":-3,"z":0})"), std::string::npos) << scene;
+  // A new run on the domain (ticks back to 0) starts from the scenario's goals again.
+  m.OnPoseFrame(Frame(0, Start()), 20 * kMs);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
 }
 
 }  // namespace
