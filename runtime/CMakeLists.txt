@@ -5,6 +5,7 @@
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 add_library(swarm_runtime
+  src/access_policy.cpp
   src/bus.cpp
   src/clock.cpp
   src/latency_histogram.cpp
@@ -16,6 +17,7 @@ add_library(swarm_runtime
   src/ready.cpp
   src/run_end.cpp
   src/scenario_source.cpp
+  src/security_config.cpp
   src/signals.cpp
   src/topics.cpp
   src/wire.cpp
@@ -24,5 +26,5 @@ add_library(swarm_runtime
 add_library(swarm::runtime ALIAS swarm_runtime)
 target_include_directories(swarm_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_runtime
-  PUBLIC swarm::core swarm::dds swarm::idl CLI11::CLI11
+  PUBLIC swarm::core swarm::dds swarm::idl swarm::security CLI11::CLI11
   PRIVATE swarm::scenario swarm::config spdlog::spdlog)

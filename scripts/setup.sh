@@ -17,6 +17,7 @@ packages=(
   chromium                              # the browser test of swarm view's page
   clang-14 libfuzzer-14-dev  # scripts/fuzz.sh (libFuzzer, ASan, UBSan), scripts/sanitize.sh
   zstd                       # bench/chaos_check.py decompresses run.mcap's chunks
+  libssl-dev                 # swarm keys: DDS Security certificates and signed documents (security/)
 )
 # Node.js and npm for tests/js: the machine's own if it has one (Node 20: playwright-core needs
 # it), else Debian's (Node 18: enough for the MCAP and WebSocket tests).

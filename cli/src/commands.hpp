@@ -39,4 +39,8 @@ CommandMain AddScenarioCommand(CLI::App& app);
 /// and in Foxglove.
 CommandMain AddViewCommand(CLI::App& app);
 
+/// `swarm keys init DIR` and `swarm keys issue DIR --scenario FILE`: the DDS Security CAs,
+/// governance, identities and permissions of a secured run.
+CommandMain AddKeysCommand(CLI::App& app);
+
 }  // namespace swarm::cli

@@ -10,9 +10,9 @@ int main(int argc, char** argv) {
   using namespace swarm::cli;
   CLI::App app{"swarm: connectivity-preserving multi-robot control runtime"};
   app.require_subcommand(1);
-  std::vector<CommandMain> commands{AddSimCommand(app),    AddRunCommand(app),
-                                    AddReportCommand(app), AddDeployCommand(app),
-                                    AddViewCommand(app),   AddScenarioCommand(app)};
+  std::vector<CommandMain> commands{
+      AddSimCommand(app),  AddRunCommand(app),      AddReportCommand(app), AddDeployCommand(app),
+      AddViewCommand(app), AddScenarioCommand(app), AddKeysCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

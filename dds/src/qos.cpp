@@ -44,8 +44,9 @@ Qos& Qos::best_effort() {
   return *this;
 }
 Qos& Qos::keep_last(int32_t depth) {
-  if (depth < 1) throw Error("dds_qset_history", DDS_RETCODE_BAD_PARAMETER,
-                             "keep_last depth " + std::to_string(depth) + " < 1");
+  if (depth < 1)
+    throw Error("dds_qset_history", DDS_RETCODE_BAD_PARAMETER,
+                "keep_last depth " + std::to_string(depth) + " < 1");
   dds_qset_history(mut(), DDS_HISTORY_KEEP_LAST, depth);
   return *this;
 }
@@ -60,8 +61,8 @@ Qos& Qos::volatile_durability() {
 Qos& Qos::transient_local(int32_t history_depth) {
   dds_qset_durability(mut(), DDS_DURABILITY_TRANSIENT_LOCAL);
   // Cyclone keeps the durability service's history (default keep-last 1) for late joiners.
-  dds_qset_durability_service(mut(), 0, DDS_HISTORY_KEEP_LAST, history_depth,
-                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_qset_durability_service(mut(), 0, DDS_HISTORY_KEEP_LAST, history_depth, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   return *this;
 }
 Qos& Qos::deadline(Duration period) {
@@ -90,6 +91,17 @@ Qos& Qos::ownership_strength(int32_t strength) {
 }
 Qos& Qos::userdata(const std::string& data) {
   dds_qset_userdata(mut(), data.data(), data.size());
+  return *this;
+}
+Qos& Qos::partition(const std::vector<std::string>& names) {
+  std::vector<const char*> ptrs;
+  ptrs.reserve(names.size());
+  for (const std::string& n : names) ptrs.push_back(n.c_str());
+  dds_qset_partition(mut(), static_cast<uint32_t>(ptrs.size()), ptrs.data());
+  return *this;
+}
+Qos& Qos::property(const std::string& name, const std::string& value) {
+  dds_qset_prop(mut(), name.c_str(), value.c_str());
   return *this;
 }
 Qos& Qos::lifespan(Duration d) {

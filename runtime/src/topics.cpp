@@ -19,6 +19,8 @@ Qos ConnectivityQos(int32_t depth, Duration lease, std::optional<Duration> deadl
 
 Qos CommandQos(int32_t depth, std::optional<Duration> deadline) { return PoseQos(depth, deadline); }
 
+std::string CommandPartition(int robot_id) { return "robot-" + std::to_string(robot_id); }
+
 Qos LatchedQos() {
   Qos q;
   q.reliable().transient_local().keep_last(1);

@@ -4,3 +4,11 @@ swarm_add_gtest(runtime_test
   LIBS swarm::runtime swarm::launch
   LABELS quick
   TIMEOUT 60)
+
+# The secured domain's access policy, as data and as enforced by Cyclone's DDS Security
+# plugins (keys made by the test). DDS domains 60-61.
+swarm_add_gtest(access_policy_test
+  SOURCES access_policy_test.cpp
+  LIBS swarm::runtime swarm::scenario
+  LABELS quick
+  TIMEOUT 120)

@@ -1,11 +1,12 @@
 #pragma once
 /// @file A value-type builder over dds_qos_t.
 
+#include <dds/dds.h>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
-
-#include <dds/dds.h>
+#include <vector>
 
 namespace swarm::dds {
 
@@ -55,6 +56,13 @@ class Qos {
   Qos& lifespan(Duration d);
   /// USER_DATA: opaque bytes every peer sees in discovery (participants: who this is).
   Qos& userdata(const std::string& data);
+  /// PARTITION: the partitions (names, or for readers glob patterns like "robot-*") of the
+  /// implicit publisher or subscriber a writer or reader made on a participant gets. Empty:
+  /// the default partition "".
+  Qos& partition(const std::vector<std::string>& names);
+  /// PROPERTY `name` = `value` (participants: e.g. the dds.sec.* DDS Security settings, which
+  /// override the domain configuration's Security section for this participant).
+  Qos& property(const std::string& name, const std::string& value);
 
   /// The underlying policy set, owned by this object; nullptr means "all defaults", which
   /// every dds_create_* call accepts.

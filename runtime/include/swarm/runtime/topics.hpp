@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include "swarm/dds/qos.hpp"
 
@@ -19,6 +20,13 @@ inline constexpr const char* kCommand = "swarm/command";            ///< swarm_m
 inline constexpr const char* kScenario = "swarm/scenario";          ///< swarm_msg_ScenarioDoc
 inline constexpr const char* kRunControl = "swarm/run_control";     ///< swarm_msg_RunControl
 inline constexpr const char* kReady = "swarm/ready";                ///< swarm_msg_Ready
+
+/// The partition robot `robot_id`'s commands travel in on swarm/command ("robot-K"): DDS
+/// access control grants publishing per topic and partition, so agent K's permissions allow
+/// this partition alone (idl/TOPICS.md, "Per-robot command partitions").
+std::string CommandPartition(int robot_id);
+/// The reader pattern that matches every robot's command partition.
+inline constexpr const char* kAllCommandPartitions = "robot-*";
 
 /// Writer history depth of the per-tick topics: how many ticks a slow reliable reader may lag
 /// before it loses frames.

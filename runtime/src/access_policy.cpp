@@ -1,0 +1,81 @@
+#include "swarm/runtime/access_policy.hpp"
+
+#include "swarm/runtime/topics.hpp"
+
+namespace swarm::runtime {
+namespace t = topics;
+using security::TopicGrant;
+
+namespace {
+
+/// The default partition "" (every topic but swarm/command); "*" is how a grant matches it.
+TopicGrant Default(std::vector<std::string> topics) { return {std::move(topics), {"*"}}; }
+
+TopicGrant Commands(const std::string& partition) { return {{t::kCommand}, {partition}}; }
+
+}  // namespace
+
+std::string Subject(const ProcessIdentity& identity, const std::string& organization) {
+  return "CN=" + identity.name + ",O=" + organization;
+}
+
+security::Grants GrantsFor(const ProcessIdentity& id) {
+  const TopicGrant latched = Default({t::kScenario, t::kRunControl});
+  switch (id.role) {
+    case Role::kWorld:
+      return {
+          {Default({t::kPose, t::kScenario, t::kRunControl})},
+          {Commands(t::kAllCommandPartitions), Default({t::kReady, t::kScenario, t::kRunControl})}};
+    case Role::kCoordinator:
+      return {{Default({t::kConnectivity, t::kReady})}, {Default({t::kPose}), latched}};
+    case Role::kAgent:
+      return {{Commands(t::CommandPartition(id.robot_id)), Default({t::kReady})},
+              {Default({t::kPose, t::kConnectivity}), latched}};
+    case Role::kRecorder:
+      return {{Default({t::kReady})},
+              {Commands(t::kAllCommandPartitions),
+               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl, t::kReady})}};
+    case Role::kDriver:
+      return {{}, {Commands(t::CommandPartition(id.robot_id)), Default({t::kPose}), latched}};
+    case Role::kLauncher:
+      return {{Default({t::kRunControl})}, {Default({t::kPose}), latched}};
+    case Role::kEstop:
+      return {{Default({t::kRunControl, kEstopTopic})}, {latched}};
+    case Role::kViewer:
+      return {{},
+              {Commands(t::kAllCommandPartitions),
+               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl})}};
+  }
+  return {};
+}
+
+std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario) {
+  std::vector<ProcessIdentity> ids = {{"simworld", Role::kWorld},
+                                      {"mocap", Role::kWorld},
+                                      {"coordinator", Role::kCoordinator},
+                                      {"recorder", Role::kRecorder},
+                                      {"launcher", Role::kLauncher},
+                                      {"estop", Role::kEstop},
+                                      {"view", Role::kViewer}};
+  for (const RobotSpec& r : scenario.robots) {
+    if (!r.script) ids.push_back({"agent-" + std::to_string(r.id), Role::kAgent, r.id});
+  }
+  for (const RobotSpec& r : scenario.robots) {
+    ids.push_back({"driver-" + std::to_string(r.id), Role::kDriver, r.id});
+  }
+  return ids;
+}
+
+std::vector<ProcessIdentity> IssueScenarioKeys(const security::Keystore& store,
+                                               const Scenario& scenario,
+                                               security::DataProtection data, int days) {
+  security::WriteGovernance(store, data);
+  const security::Validity validity = security::ValidFor(days);
+  const std::vector<ProcessIdentity> ids = ScenarioIdentities(scenario);
+  for (const ProcessIdentity& id : ids) {
+    security::IssueIdentity(store, id.name, Subject(id, scenario.name), GrantsFor(id), validity);
+  }
+  return ids;
+}
+
+}  // namespace swarm::runtime
