@@ -7,6 +7,7 @@ find_package(CLI11 REQUIRED)
 add_library(swarm_runtime
   src/access_policy.cpp
   src/bus.cpp
+  src/command_origin.cpp
   src/clock.cpp
   src/latency_histogram.cpp
   src/options.cpp

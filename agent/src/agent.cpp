@@ -42,7 +42,7 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const Agent
       poses_(bus, scenario, 1, options.lockstep, peers),
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(1)),
       run_end_(bus),
-      command_writer_(bus.command(), t::CommandQos(t::kTickWriterDepth)),
+      command_writer_(bus.command(), t::CommandWriterQos(scenario.robots[index].id)),
       ready_(bus, {runtime::kRoleAgent, id_}),
       waitset_(bus.participant()) {
   waitset_.attach(poses_.reader());

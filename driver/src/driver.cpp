@@ -44,7 +44,8 @@ Driver::Driver(runtime::Bus& bus, const Scenario& scenario, int index, const Dri
       gate_(config.command_timeout_s, config.pose_timeout_s),
       // Every frame, not only the newest: the gate matches commands with recent frames.
       poses_(bus, scenario, t::kTickWriterDepth, /*lockstep=*/false, peers),
-      command_reader_(bus.command(), t::CommandQos(1)),
+      command_reader_(bus.command(), t::CommandReaderQos(1, id_)),
+      command_origin_(command_reader_.handle()),
       run_end_(bus),
       waitset_(bus.participant()) {
   waitset_.attach(poses_.reader());
@@ -62,7 +63,8 @@ void Driver::TakePoses(std::int64_t now_ns) {
 }
 
 void Driver::TakeCommands(std::int64_t now_ns) {
-  command_reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
+  command_reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t& info) {
+    if (!command_origin_.Accept(s, info, now_ns)) return;  // logs itself
     if (s.robot_id != id_) return;
     const auto command = runtime::ReadCommand(s);
     if (!command) {

@@ -189,7 +189,8 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
                                                    [](const RobotSpec& r) { return !r.script; }))),
       poses_(bus, scenario, kDeepHistory, options.lockstep, peers),
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(kDeepHistory)),
-      command_reader_(bus.command(), t::CommandQos(kDeepHistory)),
+      command_reader_(bus.command(), t::CommandReaderQos(kDeepHistory)),
+      command_origin_(command_reader_.handle()),
       run_end_(bus),
       scenario_reader_(bus.scenario(), t::LatchedQos()),
       ready_(bus, {runtime::kRoleRecorder, -1}),
@@ -257,7 +258,8 @@ void Recorder::TakeAll() {
     }
   });
   command_reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t& info) {
-    run_file_.Command(s, wall_ns, SourceNs(info));
+    run_file_.Command(s, wall_ns, SourceNs(info));         // run.mcap keeps what arrived
+    if (!command_origin_.Accept(s, info, now_ns)) return;  // logs itself
     const auto index = ids_(s.robot_id);
     const auto command = runtime::ReadCommand(s);
     if (!index || !command) {

@@ -23,6 +23,7 @@
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runlog/run_file.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/command_origin.hpp"
 #include "swarm/runtime/latency_histogram.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
@@ -177,6 +178,7 @@ class Recorder {
   runtime::PoseIntake poses_;
   dds::Reader<swarm_msg_Connectivity> connectivity_reader_;
   dds::Reader<swarm_msg_Command> command_reader_;
+  runtime::CommandOrigin command_origin_;
   runtime::RunEndWatch run_end_;
   dds::Reader<swarm_msg_ScenarioDoc> scenario_reader_;  ///< Only for run.mcap.
   runtime::ReadyAnnouncer ready_;

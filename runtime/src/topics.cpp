@@ -21,6 +21,24 @@ Qos CommandQos(int32_t depth, std::optional<Duration> deadline) { return PoseQos
 
 std::string CommandPartition(int robot_id) { return "robot-" + std::to_string(robot_id); }
 
+Qos CommandWriterQos(int robot_id, std::optional<Duration> deadline) {
+  return CommandWriterQos(std::vector<int>{robot_id}, deadline);
+}
+
+Qos CommandWriterQos(const std::vector<int>& robot_ids, std::optional<Duration> deadline) {
+  std::vector<std::string> partitions;
+  for (int id : robot_ids) partitions.push_back(CommandPartition(id));
+  Qos q = CommandQos(kTickWriterDepth, deadline);
+  q.partition(partitions);
+  return q;
+}
+
+Qos CommandReaderQos(int32_t depth, std::optional<int> robot_id, std::optional<Duration> deadline) {
+  Qos q = CommandQos(depth, deadline);
+  q.partition({robot_id ? CommandPartition(*robot_id) : std::string(kAllCommandPartitions)});
+  return q;
+}
+
 Qos LatchedQos() {
   Qos q;
   q.reliable().transient_local().keep_last(1);

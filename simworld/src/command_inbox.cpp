@@ -14,14 +14,15 @@ CommandInbox::CommandInbox(runtime::Bus& bus, const Scenario& scenario, LoopLate
     : scenario_(scenario),
       ids_(scenario),
       latency_(latency),
-      reader_(bus.command(), runtime::topics::CommandQos(1)),
+      reader_(bus.command(), runtime::topics::CommandReaderQos(1)),
+      origin_(reader_.handle()),
       latest_(scenario.robots.size()),
       stats_(stats) {}
 
 void CommandInbox::Drain() {
   const std::int64_t now = runtime::MonotonicNs();
   std::uint64_t bad = 0;
-  reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
+  reader_.take([&](const swarm_msg_Command& s, const dds_sample_info_t& info) {
     const auto k = ids_(s.robot_id);
     if (!k) {
       ++stats_.dropped_unknown_id;
@@ -32,6 +33,10 @@ void CommandInbox::Drain() {
     if (scenario_.robots[index].script) {
       ++stats_.ignored_scripted;
       ++bad;
+      return;
+    }
+    if (!origin_.Accept(s, info, now)) {  // logs itself
+      ++stats_.dropped_misrouted;
       return;
     }
     const auto c = runtime::ReadCommand(s);

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Robot commands as the world receives them: each sample checked (unknown id, a scripted
-/// robot, NaN/inf: dropped and counted, one warning a second), the newest per robot with its
+/// robot, NaN/inf, a robot_id not of its writer's partition: dropped and counted, one warning a
+/// second), the newest per robot with its
 /// tick and reception time, and every accepted one reported to the loop latency.
 
 #include <cstdint>
@@ -11,6 +12,7 @@
 #include "swarm/core/scenario.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/command_origin.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 
 namespace swarm::simworld {
@@ -46,6 +48,7 @@ class CommandInbox {
   IdIndex ids_;
   LoopLatency& latency_;
   dds::Reader<swarm_msg_Command> reader_;
+  runtime::CommandOrigin origin_;
   std::vector<Latest> latest_;
   WorldStats& stats_;
   runtime::RateLimited dropped_log_;

@@ -155,10 +155,12 @@ int World::Run() {
   }
   spdlog::info(
       "finished: {} frames published, {} commands accepted, dropped {} non-finite, {} "
-      "unknown id, {} for scripted robots; {} frames in {:.3f} s ({:.0f} ticks/s){}; {}",
+      "unknown id, {} for scripted robots, {} not of their partition's robot; {} frames in {:.3f} "
+      "s ({:.0f} ticks/s){}; {}",
       stats_.frames_published.load(), stats_.commands_accepted.load(),
       stats_.dropped_nonfinite.load(), stats_.dropped_unknown_id.load(),
-      stats_.ignored_scripted.load(), published_upto_ + 1, LoopWallSeconds(),
+      stats_.ignored_scripted.load(), stats_.dropped_misrouted.load(), published_upto_ + 1,
+      LoopWallSeconds(),
       LoopWallSeconds() > 0 ? static_cast<double>(published_upto_ + 1) / LoopWallSeconds() : 0.0,
       stats_.recorder_waits.load() > 0
           ? ", " + std::to_string(stats_.recorder_waits.load()) + " tick(s) held for the recorder"

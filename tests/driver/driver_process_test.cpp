@@ -18,6 +18,7 @@
 #include "fake_create.hpp"
 #include "ros2.h"
 #include "support/child.hpp"
+#include "support/commands.hpp"
 #include "support/process.hpp"
 #include "swarm/dds/ros2.hpp"
 #include "swarm/msg/messages.hpp"
@@ -66,8 +67,7 @@ class SwarmSide {
       : bus(domain),
         scenario(LoadScenarioFile(scenario_file)),
         pose_writer(bus.pose(), runtime::topics::PoseQos(runtime::topics::kTickWriterDepth)),
-        command_writer(bus.command(),
-                       runtime::topics::CommandQos(runtime::topics::kTickWriterDepth)),
+        command_writer(bus.command(), testing::EveryAgentCommandQos()),
         run_control_writer(bus.run_control(), runtime::topics::LatchedQos()) {}
 
   /// Until the driver has matched our pose and command writers, on both sides (its log

@@ -60,7 +60,7 @@ TEST(MocapSystem, ReplayedRunReproducesTheAgentsCommands) {
 
   const int domain = 200;
   runtime::Bus bus(domain);
-  dds::Reader<swarm_msg_Command> commands(bus.command(), t::CommandQos(100000));
+  dds::Reader<swarm_msg_Command> commands(bus.command(), t::CommandReaderQos(100000));
   Child run = SwarmRun(dir, scenario_file, domain,
                        {"--world", "replay", "--replay", original.string(), "--speed", "2"});
   // First command per (robot id, tick), in arrival order (one writer per robot: ordered).

@@ -1,6 +1,6 @@
-# swarm::runtime pieces that need no process of their own. DDS domains 83-89 (loopback).
+# swarm::runtime pieces that need no process of their own. DDS domains 82-89 (loopback).
 swarm_add_gtest(runtime_test
-  SOURCES peer_watch_test.cpp kit_test.cpp
+  SOURCES peer_watch_test.cpp kit_test.cpp command_origin_test.cpp
   LIBS swarm::runtime swarm::launch
   LABELS quick
   TIMEOUT 60)

@@ -12,6 +12,7 @@
 
 #include "support/bus_peer.hpp"
 #include "support/child.hpp"
+#include "support/commands.hpp"
 #include "support/process.hpp"
 #include "support/ready_peers.hpp"
 #include "swarm/dds/dds.hpp"
@@ -67,7 +68,7 @@ class WorldThread {
 struct Peer {
   explicit Peer(runtime::Bus& bus)
       : poses(bus.pose(), t::PoseQos(256)),
-        commands(bus.command(), t::CommandQos(t::kTickWriterDepth)),
+        commands(bus.command(), swarm::testing::EveryAgentCommandQos()),
         run_control(bus.run_control(), t::LatchedQos()),
         waitset(bus.participant()) {
     waitset.attach(poses, 1);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/child.hpp"
+#include "support/commands.hpp"
 #include "swarm/core/scenario.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/bus.hpp"
@@ -41,9 +42,8 @@ class TestWorld {
         scenario_writer(bus.scenario(), runtime::topics::LatchedQos()),
         pose_writer(bus.pose(), runtime::topics::PoseQos(runtime::topics::kTickWriterDepth)),
         connectivity_writer(bus.connectivity(), StrongConnectivityQos()),
-        command_writer(bus.command(),
-                       runtime::topics::CommandQos(runtime::topics::kTickWriterDepth)),
-        command_reader(bus.command(), runtime::topics::CommandQos(256)),
+        command_writer(bus.command(), EveryAgentCommandQos()),
+        command_reader(bus.command(), runtime::topics::CommandReaderQos(256)),
         run_control_writer(bus.run_control(), runtime::topics::LatchedQos()) {
     const msg::ScenarioDoc doc{scenario.name, yaml};
     scenario_writer.write(msg::WireView(doc));

@@ -55,7 +55,7 @@ int RunView(runtime::Bus& bus, const Scenario& scenario, const ViewOptions& opti
   dds::Reader<swarm_msg_PoseFrame> poses(bus.pose(), Lightweight(t::PoseQos(1)));
   dds::Reader<swarm_msg_Connectivity> connectivity(bus.connectivity(),
                                                    Lightweight(t::ConnectivityQos(1)));
-  dds::Reader<swarm_msg_Command> commands(bus.command(), Lightweight(t::CommandQos(1)));
+  dds::Reader<swarm_msg_Command> commands(bus.command(), Lightweight(t::CommandReaderQos(1)));
   dds::Reader<swarm_msg_RunControl> run_control(bus.run_control(), t::LatchedQos());
 
   ServerOptions server_options;

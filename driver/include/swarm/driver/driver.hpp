@@ -14,6 +14,7 @@
 #include "swarm/driver/config.hpp"
 #include "swarm/driver/gate.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/command_origin.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/run_end.hpp"
@@ -55,6 +56,7 @@ class Driver {
 
   runtime::PoseIntake poses_;
   dds::Reader<swarm_msg_Command> command_reader_;
+  runtime::CommandOrigin command_origin_;
   runtime::RunEndWatch run_end_;
   dds::WaitSet waitset_;
 

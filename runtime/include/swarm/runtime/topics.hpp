@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/dds/qos.hpp"
 
@@ -49,6 +50,18 @@ Qos ConnectivityQos(int32_t depth, Duration lease = std::chrono::milliseconds(50
 /// swarm/command (keyed by robot_id: depth is per robot). Reliable, transient-local, keep-last,
 /// optional per-robot deadline (drivers stop a robot whose commands stop).
 Qos CommandQos(int32_t depth, std::optional<Duration> deadline = std::nullopt);
+
+/// CommandQos for agent `robot_id`'s writer: writer depth, in CommandPartition(robot_id) only.
+Qos CommandWriterQos(int robot_id, std::optional<Duration> deadline = std::nullopt);
+/// The same for a writer that commands each of `robot_ids` (tests that play every agent).
+Qos CommandWriterQos(const std::vector<int>& robot_ids,
+                     std::optional<Duration> deadline = std::nullopt);
+
+/// CommandQos for a command reader: robot `robot_id`'s partition only (a driver), or every
+/// robot's (kAllCommandPartitions: simworld, recorder, view). Pair it with a CommandOrigin
+/// (command_origin.hpp), which drops a command whose robot_id is not its partition's robot.
+Qos CommandReaderQos(int32_t depth, std::optional<int> robot_id = std::nullopt,
+                     std::optional<Duration> deadline = std::nullopt);
 
 /// swarm/scenario, swarm/run_control and swarm/ready (keyed: per process): reliable,
 /// transient-local, keep-last 1, so a process that joins late still receives the current
