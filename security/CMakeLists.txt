@@ -2,7 +2,7 @@
 # identity certificates, S/MIME-signed governance and permissions documents, and their checks
 # before a participant is created. Generic: the swarm's roles and topics are in runtime/.
 find_package(OpenSSL 3 REQUIRED)
-add_library(swarm_security src/pki.cpp src/documents.cpp src/files.cpp)
+add_library(swarm_security src/pki.cpp src/documents.cpp src/files.cpp src/check.cpp)
 add_library(swarm::security ALIAS swarm_security)
 target_include_directories(swarm_security PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_security PRIVATE OpenSSL::Crypto)
