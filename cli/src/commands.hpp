@@ -43,4 +43,8 @@ CommandMain AddViewCommand(CLI::App& app);
 /// emergency stop (swarm/estop), confirmed by the processes of the domain.
 CommandMain AddEStopCommand(CLI::App& app);
 
+/// `swarm keys init DIR` and `swarm keys issue DIR --scenario FILE`: the DDS Security CAs,
+/// governance, identities and permissions of a secured run.
+CommandMain AddKeysCommand(CLI::App& app);
+
 }  // namespace swarm::cli
