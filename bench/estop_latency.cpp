@@ -69,7 +69,9 @@ int main(int argc, char** argv) {
 
   swarm::runtime::Bus bus(domain);
   swarm::dds::Writer<swarm_msg_PoseFrame> poses(bus.pose(), t::PoseQos(t::kTickWriterDepth));
-  swarm::dds::Writer<swarm_msg_Command> commands(bus.command(), t::CommandQos(t::kTickWriterDepth));
+  // Plays agents 1 and 2: writes in both robots' command partitions.
+  swarm::dds::Writer<swarm_msg_Command> commands(bus.command(),
+                                                 t::CommandWriterQos(std::vector<int>{1, 2}));
   swarm::runtime::StopLatch latch(bus, "");
   swarm::dds::Topic<Twist> twist_topic(bus.participant(), "rt/bench/cmd_vel",
                                        &geometry_msgs_msg_dds__Twist__desc);
