@@ -135,16 +135,24 @@ Eigen::MatrixXd LaplacianPseudoInverse(const Eigen::MatrixXd& laplacian) {
   return projector * z * projector;
 }
 
+namespace {
+
+// The sparse path bins robots in a grid, which needs finite positions; a run whose unlimited
+// actuators diverged has none, and the dense path still gives its (disconnected) verdict.
+bool TakesSparsePath(const Positions& positions) {
+  return positions.cols() >= kSparseGraphMinRobots && positions.allFinite();
+}
+
+}  // namespace
+
 GraphAnalysis AnalyzeGraph(const Positions& positions, const BumpParams& bump) {
-  return positions.cols() < kSparseGraphMinRobots ? AnalyzeGraphDense(positions, bump)
-                                                  : AnalyzeGraphSparse(positions, bump);
+  return TakesSparsePath(positions) ? AnalyzeGraphSparse(positions, bump)
+                                    : AnalyzeGraphDense(positions, bump);
 }
 
 GraphAnalysis AnalyzeGraph(const Positions& positions, const BumpParams& bump,
                            Lambda2WarmStart& lambda2) {
-  if (positions.cols() >= kSparseGraphMinRobots) {
-    return AnalyzeGraphSparse(positions, bump, &lambda2);
-  }
+  if (TakesSparsePath(positions)) return AnalyzeGraphSparse(positions, bump, &lambda2);
   GraphAnalysis out = AnalyzeGraphDense(positions, bump);
   out.lambda2 = positions.cols() < 2 ? 0.0 : Lambda2(Laplacian(positions, bump));
   return out;
@@ -250,7 +258,7 @@ Eigen::Vector2d LogDetGradient(int k, const Positions& positions, const BumpPara
 double MinPairDistance(const Positions& positions) {
   const Eigen::Index n = positions.cols();
   double best = kInf;
-  if (n < kSparseGraphMinRobots || !positions.allFinite()) {
+  if (!TakesSparsePath(positions)) {
     for (Eigen::Index i = 0; i < n; ++i) {
       for (Eigen::Index j = i + 1; j < n; ++j) {
         best = std::min(best, (positions.col(i) - positions.col(j)).norm());
@@ -274,14 +282,14 @@ double MinPairDistance(const Positions& positions) {
 }
 
 double LogDetMOf(const Positions& positions, const BumpParams& bump) {
-  if (positions.cols() < kSparseGraphMinRobots) return LogDetM(Laplacian(positions, bump));
-  return LogDetMSparse(positions, bump);
+  return TakesSparsePath(positions) ? LogDetMSparse(positions, bump)
+                                    : LogDetM(Laplacian(positions, bump));
 }
 
 double Lambda2Of(const Positions& positions, const BumpParams& bump, Lambda2WarmStart& state) {
   if (positions.cols() < 2) return 0.0;
-  if (positions.cols() < kSparseGraphMinRobots) return Lambda2(Laplacian(positions, bump));
-  return Lambda2Sparse(positions, bump, &state);
+  return TakesSparsePath(positions) ? Lambda2Sparse(positions, bump, &state)
+                                    : Lambda2(Laplacian(positions, bump));
 }
 
 }  // namespace swarm

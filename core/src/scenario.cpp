@@ -93,6 +93,21 @@ Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& 
   });
 }
 
+std::vector<Command> RobotCommands(const Scenario& scenario, const std::vector<Pose2>& poses,
+                                   const Positions& positions, const ConnectivityTerms& terms) {
+  const int n = static_cast<int>(poses.size());
+  std::vector<Command> out(poses.size());
+  // The index pays from the sparse path's size on; it needs finite positions (a run whose
+  // unlimited actuators diverged has none), where the per-robot scan still gives its values.
+  if (positions.cols() < kSparseGraphMinRobots || !positions.allFinite()) {
+    for (int k = 0; k < n; ++k) out[k] = RobotCommand(scenario, k, poses, positions, terms);
+    return out;
+  }
+  const LocalIndex index = BuildLocalIndex(positions, scenario.controller, terms);
+  for (int k = 0; k < n; ++k) out[k] = RobotCommand(scenario, k, poses, positions, terms, index);
+  return out;
+}
+
 std::vector<Command> ActuatedCommands(const Scenario& scenario,
                                       const std::vector<Command>& commands) {
   std::vector<Command> applied(commands.size());

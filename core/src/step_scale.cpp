@@ -105,11 +105,7 @@ StepScale ComputeStepScale(const Scenario& scenario, const std::vector<Pose2>& p
   StepScale out;
   if (!NeedsStepScale(scenario)) return out;
   const Positions x = PositionsOf(poses);
-  const LocalIndex index = BuildLocalIndex(x, scenario.controller, terms);
-  std::vector<Command> raw(poses.size());
-  for (std::size_t k = 0; k < poses.size(); ++k) {
-    raw[k] = RobotCommand(scenario, static_cast<int>(k), poses, x, terms, index);
-  }
+  const std::vector<Command> raw = RobotCommands(scenario, poses, x, terms);
   if (scenario.saturation == SaturationMode::kCommon) {
     out.saturation = CommonSaturation(scenario, raw);
   }

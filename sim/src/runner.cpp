@@ -24,11 +24,8 @@ Summary RunReference(const Scenario& base, const TickSink& sink, const Progress&
     const ConnectivityTerms& terms = coordinator.terms;
     // The coordinator's swarm-wide factor, then each agent's own command scaled by it.
     const StepScale scale = ComputeStepScale(scenario, state.poses, terms);
-    const LocalIndex index = BuildLocalIndex(x, scenario.controller, terms);
-    for (int i = 0; i < n; ++i) {
-      commands[i] = ScaleCommand(
-          scenario, i, RobotCommand(scenario, i, state.poses, x, terms, index), scale.Factor());
-    }
+    const std::vector<Command> raw = RobotCommands(scenario, state.poses, x, terms);
+    for (int i = 0; i < n; ++i) commands[i] = ScaleCommand(scenario, i, raw[i], scale.Factor());
 
     TickRecord record;
     record.tick = k;

@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <vector>
 
 namespace swarm {
 namespace {
@@ -138,6 +142,44 @@ TEST(Scenario, RobotCommandFromALocalIndexIsTheSame) {
       EXPECT_EQ(got.v_mps, want.v_mps);
       EXPECT_EQ(got.omega_radps, want.omega_radps);
       EXPECT_NE(std::hypot(want.vx_mps + want.v_mps, want.vy_mps + want.omega_radps), 0.0);
+    }
+  }
+}
+
+// A grid of robots 1 m apart with goals, at and above the sparse path's size (and one robot
+// sent to infinity, as a diverged run's): RobotCommands is RobotCommand for each, bit for bit.
+TEST(Scenario, RobotCommandsOfTheWholeSwarmAreEachRobotsCommand) {
+  for (RobotModel model : {RobotModel::kUnicycle, RobotModel::kSingleIntegrator}) {
+    for (const int n : {int(kSparseGraphMinRobots) - 1, int(kSparseGraphMinRobots), 100}) {
+      Scenario s = ThreeRobots(model);
+      s.controller.law = ConnectivityLaw::kLambda2Max;
+      s.robots.clear();
+      for (int k = 0; k < n; ++k) {
+        const double x = k % 10;
+        const double y = k / 10;
+        s.robots.push_back(RobotSpec{k + 1, Pose2{x, y, 0.1 * k},
+                                     Eigen::Vector2d(1.1 * x + 0.2, 1.1 * y), std::nullopt});
+      }
+      SwarmState st = InitialState(s);
+      for (const bool diverged : {false, true}) {
+        if (diverged) st.poses[3].x_m = std::numeric_limits<double>::infinity();
+        const Positions x = PositionsOf(st.poses);
+        const ConnectivityTerms terms = ComputeConnectivityTerms(x, s.controller);
+        const std::vector<Command> all = RobotCommands(s, st.poses, x, terms);
+        ASSERT_EQ(all.size(), st.poses.size());
+        for (int k = 0; k < n; ++k) {
+          const Command want = RobotCommand(s, k, st.poses, x, terms);
+          // Bit for bit, NaN included (a diverged run's commands).
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].vx_mps),
+                    std::bit_cast<std::uint64_t>(want.vx_mps));
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].vy_mps),
+                    std::bit_cast<std::uint64_t>(want.vy_mps));
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].v_mps),
+                    std::bit_cast<std::uint64_t>(want.v_mps));
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(all[k].omega_radps),
+                    std::bit_cast<std::uint64_t>(want.omega_radps));
+        }
+      }
     }
   }
 }

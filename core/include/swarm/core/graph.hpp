@@ -60,7 +60,8 @@ struct GraphAnalysis {
   std::optional<double> lambda2;  ///< Only from the overloads that take a Lambda2WarmStart.
 };
 
-/// Robot count from which AnalyzeGraph takes the sparse path. Below it the dense path runs,
+/// Robot count from which AnalyzeGraph (and the other functions that choose) take the sparse
+/// path, for finite positions (a diverged run's go the dense way). Below it the dense path runs,
 /// which is faster there and is bit for bit what the runtime computed before the sparse path
 /// existed (the shipped scenarios' runs and results depend on that); docs/benchmarks.md.
 inline constexpr Eigen::Index kSparseGraphMinRobots = 64;

@@ -121,6 +121,12 @@ Command RobotCommand(const Scenario& scenario, int k, const std::vector<Pose2>& 
                      const Positions& positions, const ConnectivityTerms& terms,
                      const LocalIndex& index);
 
+/// Every robot's raw command at this tick (RobotCommand for each, in order): from a LocalIndex
+/// from kSparseGraphMinRobots robots on (O(N log N + edges) instead of O(N^2)), the same
+/// commands bit for bit.
+std::vector<Command> RobotCommands(const Scenario& scenario, const std::vector<Pose2>& poses,
+                                   const Positions& positions, const ConnectivityTerms& terms);
+
 /// The commands the actuators realise: ApplyActuatorLimits on each robot's command.
 std::vector<Command> ActuatedCommands(const Scenario& scenario,
                                       const std::vector<Command>& commands);
