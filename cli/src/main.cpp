@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<CommandMain> commands{
       AddSimCommand(app),  AddRunCommand(app),      AddReportCommand(app), AddDeployCommand(app),
-      AddViewCommand(app), AddScenarioCommand(app), AddEStopCommand(app), AddKeysCommand(app)};
+      AddViewCommand(app), AddScenarioCommand(app), AddEStopCommand(app),  AddKeysCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
