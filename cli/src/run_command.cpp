@@ -2,12 +2,12 @@
 //
 // The world process (--world):
 //   sim (default)  swarm-simworld --scenario SCENARIO: publishes the scenario, poses and the end.
-//   mocap          swarm-mocap --config FILE (live: VRPN trackers and/or ROS 2 PoseStamped
-//                  topics). The bridge publishes poses only: the coordinator, agents and
-//                  recorder get --scenario SCENARIO; the launcher watches swarm/pose and sends
-//                  the bridge SIGTERM once the scenario's duration has passed since its first
-//                  frame (start-up, however slow, is not counted), the bridge then publishes
-//                  RunControl finished and everyone exits.
+//   mocap          swarm-mocap --config FILE (live: VRPN trackers and/or ROS 2 pose topics:
+//                  PoseStamped, RigidBodies or NamedPoseArray). The bridge publishes poses only:
+//                  the coordinator, agents and recorder get --scenario SCENARIO; the launcher
+//                  watches swarm/pose and sends the bridge SIGTERM once the scenario's duration has
+//                  passed since its first frame (start-up, however slow, is not counted), the
+//                  bridge then publishes RunControl finished and everyone exits.
 //   replay         swarm-mocap --replay LOG --speed X: a recorded log.csv or run.mcap played
 //                  back as poses (real-time agents recompute the commands); the run ends at the
 //                  end of the log (the bridge publishes RunControl finished). Consumers get
