@@ -54,8 +54,7 @@ bool AtLimit(const Command& c, RobotModel model, const ActuatorLimits& limits) {
 
 Diagnostics Diagnose(const Positions& positions, const BumpParams& bump,
                      Lambda2WarmStart& lambda2_state) {
-  return {LogDetMOf(positions, bump), Lambda2Of(positions, bump, lambda2_state),
-          MinPairDistance(positions)};
+  return {Lambda2Of(positions, bump, lambda2_state), MinPairDistance(positions)};
 }
 
 std::pair<double, double> LoggedVelocity(const Command& command, RobotModel model) {

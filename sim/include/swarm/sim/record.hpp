@@ -28,16 +28,16 @@ struct TickRecord {
   StepScale step;  ///< The swarm-wide factor the commands of this tick were scaled by.
 };
 
-/// Connectivity diagnostics of one configuration, as the coordinator computes them.
+/// Connectivity diagnostics of one configuration, as the coordinator computes them (log D is
+/// the connectivity terms' own, so it is not computed again here).
 struct Diagnostics {
-  double log_det_m = 0.0;
   double lambda2 = 0.0;
   double min_pair_distance_m = 0.0;
 };
 
-/// log D, lambda2 and the closest pair for the given positions: exactly the dense functions'
-/// values below kSparseGraphMinRobots robots, the sparse path's from there on (LogDetMOf,
-/// Lambda2Of, MinPairDistance), so a run of 10 000 robots costs O(N log N + fill) a tick.
+/// lambda2 and the closest pair for the given positions: exactly the dense functions' values
+/// below kSparseGraphMinRobots robots, the sparse path's from there on (Lambda2Of,
+/// MinPairDistance), so a run of 10 000 robots costs O(N log N + fill) a tick.
 /// `lambda2_state` carries lambda2's eigenvector from one tick to the next (one per run).
 Diagnostics Diagnose(const Positions& positions, const BumpParams& bump,
                      Lambda2WarmStart& lambda2_state);
