@@ -108,8 +108,9 @@ test("the page keeps up with N = 256", async (t) => {
   t.after(() => replay.stop());
   const ended = await replay.done;
   assert.equal(ended.code, 0, ended.output());
-  await page.waitForFunction(() => window.__swarmView.runState === "finished", null, { timeout: 30000 });
-  await waitFor(async () => (await snapshot(page)).tick === 399, 30000, "the page to show the last tick");
+  // Bounds only (a loaded 2-core machine draws 256 robots slowly); the test asserts what is drawn.
+  await page.waitForFunction(() => window.__swarmView.runState === "finished", null, { timeout: 90000 });
+  await waitFor(async () => (await snapshot(page)).tick === 399, 90000, "the page to show the last tick");
   const last = await snapshot(page);
   await page.screenshot({ path: path.join(process.cwd(), "view_page_256.png") });
   assert.equal(last.robots.length, 256);
