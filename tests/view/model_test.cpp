@@ -112,6 +112,25 @@ TEST(ViewModel, RateIsTicksPerSecondAndANewRunStartsOver) {
   EXPECT_EQ(m.tick(), 0u);
 }
 
+TEST(ViewMessages, RobotStateWaitsForTheFirstFrameRunAndScenarioDoNot) {
+  const Scenario s = Line();
+  ViewModel m(s);
+  // A command of tick 0 can arrive before frame 0: it changes the model, but no channel may
+  // show robot poses of a tick no frame has reported.
+  m.OnCommand(swarm_msg_Command{1, 0, 0.1, 0.0, 0.0, 0.0});
+  ASSERT_TRUE(m.TakeChanged());
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const auto channel = static_cast<Channel>(c);
+    EXPECT_EQ(ChannelReady(channel, m), channel == kRunChannel || channel == kScenarioChannel)
+        << ViewChannels()[c].topic;
+  }
+  m.OnPoseFrame(Frame(0, Start()), 0);
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    EXPECT_TRUE(ChannelReady(static_cast<Channel>(c), m)) << ViewChannels()[c].topic;
+  }
+  EXPECT_FALSE(m.robots()[0].invalid);
+}
+
 TEST(ViewMessages, EveryChannelIsJsonOfTheModel) {
   const Scenario s = Line();
   ViewModel m(s);

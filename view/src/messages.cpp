@@ -449,6 +449,10 @@ std::vector<ChannelSpec> ViewChannels() {
   };
 }
 
+bool ChannelReady(Channel c, const ViewModel& model) {
+  return c == kRunChannel || c == kScenarioChannel || model.has_frame();
+}
+
 std::string ChannelMessage(Channel c, const ViewModel& model, std::int64_t stamp_ns,
                            std::int64_t now_mono_ns) {
   switch (c) {

@@ -120,6 +120,7 @@ int RunView(runtime::Bus& bus, const Scenario& scenario, const ViewOptions& opti
       for (std::size_t c = 0; c < kChannelCount; ++c) {
         // Latched channels are kept for later subscribers, so they are always encoded.
         const bool latched = c == kRunChannel || c == kScenarioChannel;
+        if (!ChannelReady(static_cast<Channel>(c), model)) continue;
         if (!latched && !server->HasSubscribers(c)) continue;
         if (c == kScenarioChannel && published_scenario) continue;
         server->Publish(c, static_cast<std::uint64_t>(frame_wall_ns),

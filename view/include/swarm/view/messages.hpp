@@ -37,6 +37,12 @@ enum Channel : std::size_t {
 /// Every channel, in Channel order.
 std::vector<ChannelSpec> ViewChannels();
 
+/// False for the channels that show robot state (scene, poses, metrics, robots, frame) until
+/// the model has a frame: before it they would show the scenario's starts as tick 0, which no
+/// robot has reported (a command or sample can arrive before the first frame). Run status and
+/// scenario are always ready.
+bool ChannelReady(Channel c, const ViewModel& model);
+
 /// The message of channel `c` for the model's current state; `stamp_ns` (wall clock of the
 /// newest frame, ns since the epoch) is the Foxglove timestamp; `now_mono_ns` dates the run
 /// status.
