@@ -11,6 +11,7 @@ add_executable(swarm
   src/view_command.cpp
   src/scenario_command.cpp
   src/estop_command.cpp
+  src/set_command.cpp
   src/keys_command.cpp
 )
 target_link_libraries(swarm PRIVATE swarm::runtime swarm::sim swarm::scenario swarm::launch swarm::deploy swarm::driver swarm::mocap swarm::runlog_run

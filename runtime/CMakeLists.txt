@@ -11,6 +11,7 @@ add_library(swarm_runtime
   src/clock.cpp
   src/estop.cpp
   src/latency_histogram.cpp
+  src/live_update.cpp
   src/options.cpp
   src/peer_watch.cpp
   src/pose_intake.cpp

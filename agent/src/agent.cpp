@@ -46,11 +46,13 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const Agent
       command_writer_(bus.command(), t::CommandWriterQos(scenario.robots[index].id)),
       ready_(bus, {runtime::kRoleAgent, id_}),
       estop_(bus, "agent " + std::to_string(id_)),
+      updates_(bus, "agent " + std::to_string(id_)),
       waitset_(bus.participant()) {
   waitset_.attach(poses_.reader());
   waitset_.attach(connectivity_reader_);
   waitset_.attach(run_end_.reader());
   waitset_.attach(estop_.reader());
+  waitset_.attach(updates_.reader());
   waitset_.attach(stop_.guard());
 }
 
@@ -195,6 +197,7 @@ int Agent::Run() {
     }
     const std::int64_t now_ns = runtime::MonotonicNs();
     ready_.Poll(now_ns, poses_.matched() > 0 && connectivity_reader_.matched_publications() > 0);
+    updates_.Poll(live_, last_answered_ ? static_cast<std::int64_t>(*last_answered_) + 1 : 0);
     TakePoses(now_ns);
     TakeConnectivity(now_ns);
     CheckStaleness(runtime::MonotonicNs());

@@ -3,7 +3,8 @@
 /// newest PoseFrame and Connectivity, answers each tick k once both are for k with its own
 /// command scaled by the sample's step factor (ScaleCommand), and commands zero velocity when
 /// its data is stale, incomplete, when it is stopped, or while an emergency stop (swarm/estop)
-/// covers its robot (a zero at once on receipt, then every tick it answers).
+/// covers its robot (a zero at once on receipt, then every tick it answers). Live updates of
+/// goals and gains (swarm/update) join its LiveScenario as they arrive.
 
 #include <cstdint>
 #include <optional>
@@ -14,6 +15,7 @@
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/estop.hpp"
+#include "swarm/runtime/live_update.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/ready.hpp"
@@ -85,6 +87,7 @@ class Agent {
   dds::Writer<swarm_msg_Command> command_writer_;
   runtime::ReadyAnnouncer ready_;
   runtime::StopLatch estop_;
+  runtime::UpdateFollower updates_;  ///< Live updates (swarm set), added to live_.
   dds::WaitSet waitset_;
 
   std::optional<HeldFrame> frame_;

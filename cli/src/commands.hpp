@@ -43,6 +43,10 @@ CommandMain AddViewCommand(CLI::App& app);
 /// emergency stop (swarm/estop), confirmed by the processes of the domain.
 CommandMain AddEStopCommand(CLI::App& app);
 
+/// `swarm set [--domain D] goals FILE|--formation KIND` and `swarm set ... gains k=v ...`:
+/// new goals or gains for a running swarm, checked and scheduled by its coordinator.
+CommandMain AddSetCommand(CLI::App& app);
+
 /// `swarm keys init DIR` and `swarm keys issue DIR --scenario FILE`: the DDS Security CAs,
 /// governance, identities and permissions of a secured run.
 CommandMain AddKeysCommand(CLI::App& app);

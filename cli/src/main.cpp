@@ -11,8 +11,9 @@ int main(int argc, char** argv) {
   CLI::App app{"swarm: connectivity-preserving multi-robot control runtime"};
   app.require_subcommand(1);
   std::vector<CommandMain> commands{
-      AddSimCommand(app),  AddRunCommand(app),      AddReportCommand(app), AddDeployCommand(app),
-      AddViewCommand(app), AddScenarioCommand(app), AddEStopCommand(app),  AddKeysCommand(app)};
+      AddSimCommand(app),    AddRunCommand(app),  AddReportCommand(app),
+      AddDeployCommand(app), AddViewCommand(app), AddScenarioCommand(app),
+      AddEStopCommand(app),  AddSetCommand(app),  AddKeysCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

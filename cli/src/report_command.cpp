@@ -97,14 +97,12 @@ std::string CapDuration(const std::string& yaml, double cap_s, const fs::path& f
   static const std::regex kDuration(R"(^duration:\s*([-+0-9.eE]+)(.*)$)");
   std::istringstream in(yaml);
   std::ostringstream out;
-  bool found = false;
   bool capped = false;
   bool in_schedule = false;
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
     if (std::regex_match(line, m, kDuration)) {
-      found = true;
       const double d = std::stod(m[1].str());
       if (d > cap_s) {
         line = "duration: " + Fixed(cap_s, 1) + "  # --quick: capped from " + m[1].str();

@@ -75,6 +75,7 @@ bool Coordinator::CheckRivals() {
   }
   if (runtime::MonotonicNs() < rivals_until_ns_) return true;
   for (const Rival& r : seen) {
+    standby_ = standby_ || r.strength > options_.strength;
     spdlog::info("{} coordinator ({}) with strength {}; this one has {}",
                  r.strength > options_.strength ? "primary" : "standby",
                  r.identity.empty() ? "identity unknown" : r.identity, r.strength,
@@ -104,6 +105,7 @@ void Coordinator::OnFrame(const runtime::FrameReading& frame) {
     if (!complete) return;
   }
 
+  last_tick_ = frame.tick;
   // The goals and gains of this tick (the scenario's schedule applied), as every agent uses them.
   const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(frame.tick));
   const Positions x = PositionsOf(frame.poses);
@@ -154,6 +156,20 @@ void Coordinator::CountStep(std::uint64_t tick, const StepScale& step) {
   }
 }
 
+void Coordinator::TakeUpdates() {
+  if (rivals_) return;  // not yet known whether this one is the primary
+  if (!arbiter_ && !follower_) {
+    if (standby_) {
+      waitset_.attach(follower_.emplace(bus_, "standby coordinator").reader());
+    } else {
+      waitset_.attach(arbiter_.emplace(bus_).reader());
+    }
+  }
+  const std::int64_t next = last_tick_ ? static_cast<std::int64_t>(*last_tick_) + 1 : 0;
+  if (follower_) follower_->Poll(live_, next);
+  if (arbiter_) arbiter_->Poll(live_, next + options_.update_lead_ticks);
+}
+
 void Coordinator::LogMatches() {
   const std::uint32_t writers = poses_.matched();
   if (writers != pose_writers_) {
@@ -186,6 +202,7 @@ int Coordinator::Run() {
     if (!CheckRivals()) return runtime::kExitBadInput;
     const std::int64_t now = runtime::MonotonicNs();
     ready_.Poll(now, poses_.matched() > 0);
+    TakeUpdates();
     poses_.Take(now, [&](runtime::FrameReading&& f) {
       ready_.Settle();
       OnFrame(f);

@@ -13,6 +13,11 @@
 /// run (exit 2); a weaker one is a standby, a stronger one makes this the standby (both logged).
 /// The look does not hold up the first frame: it costs one read of the discovery data.
 ///
+/// Live updates (`swarm set`, runtime/live_update.hpp): once the rival check is over, a
+/// coordinator that is not a standby arbitrates them (checks each request, gives it a tick at
+/// least `update_lead_ticks` after the newest frame, publishes it); a standby follows the
+/// primary's.
+///
 /// Pose reader depth: 1 in real time (the newest frame wins; a slow coordinator skips stale
 /// frames instead of computing terms nobody can use). In lockstep simworld publishes k+1 only
 /// after every command k, and agents answer only after Connectivity(k), so at most one frame
@@ -23,6 +28,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/core/schedule.hpp"
@@ -30,6 +36,7 @@
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/live_update.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/ready.hpp"
@@ -49,6 +56,9 @@ struct CoordinatorOptions {
   bool lockstep = false;
   /// How long after the start to keep looking for other coordinators.
   double rival_wait_s = 1.0;
+  /// Fewest ticks between the newest frame and the first tick an accepted update applies at:
+  /// time for the update to reach every agent before it computes that tick.
+  std::int64_t update_lead_ticks = 20;
 };
 
 /// Counters, readable from another thread while Run() is going.
@@ -89,6 +99,8 @@ class Coordinator {
   /// Counts and logs tick `tick`'s step factor (a warning, rate-limited, when infeasible).
   void CountStep(std::uint64_t tick, const StepScale& step);
   void LogMatches();
+  /// Arbitrates (or, as a standby, follows) the live updates that arrived.
+  void TakeUpdates();
 
   runtime::Bus& bus_;
   Scenario scenario_;
@@ -107,7 +119,13 @@ class Coordinator {
   std::int64_t rivals_until_ns_ = 0;
   runtime::ReadyAnnouncer ready_;
   dds::WaitSet waitset_;
+  // Made once the rival check is over (requests and updates are latched until then): the
+  // primary's arbiter or a standby's follower.
+  std::optional<runtime::UpdateArbiter> arbiter_;
+  std::optional<runtime::UpdateFollower> follower_;
 
+  bool standby_ = false;                    ///< A stronger coordinator was seen by the rival check.
+  std::optional<std::uint64_t> last_tick_;  ///< Of the newest complete frame.
   Lambda2WarmStart lambda2_state_;
   bool have_state_ = false;
   bool lost_ = false;

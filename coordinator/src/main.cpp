@@ -25,6 +25,11 @@ int main(int argc, char** argv) {
          "Seconds after the start to keep looking for other coordinators of the same strength")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_option("--update-lead", options.update_lead_ticks,
+                 "Fewest ticks between the newest frame and the tick a live update (swarm set) "
+                 "is given: time for it to reach every agent")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   const rt::ProcessSpec spec{"swarm-coordinator", rt::ScenarioNeed::kFileOrTopic, {}};
   return rt::ProcessMain(app, argc, argv, spec, common, [&](rt::ProcessContext& c) {
     options.lockstep = common.lockstep;

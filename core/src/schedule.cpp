@@ -32,6 +32,19 @@ const Scenario& LiveScenario::Advance(std::int64_t tick) {
   return current_;
 }
 
+Scenario LiveScenario::At(std::int64_t tick) const {
+  Scenario s = current_;
+  for (std::size_t i = next_; i < pending_.size() && pending_[i].tick <= tick; ++i) {
+    ApplyUpdate(pending_[i], s);
+  }
+  return s;
+}
+
+std::optional<std::int64_t> LiveScenario::LastPendingTick() const {
+  if (next_ == pending_.size()) return std::nullopt;
+  return pending_.back().tick;
+}
+
 void LiveScenario::Add(ScheduledUpdate update) {
   const auto at = std::upper_bound(
       pending_.begin() + static_cast<std::ptrdiff_t>(next_), pending_.end(), update.tick,

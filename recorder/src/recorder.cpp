@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "swarm/msg/messages.hpp"
@@ -14,6 +15,7 @@
 #include "swarm/runtime/exit_codes.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/runtime/wire.hpp"
+#include "swarm/scenario/load.hpp"
 
 namespace swarm::recorder {
 
@@ -198,6 +200,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
       scenario_reader_(bus.scenario(), t::LatchedQos()),
       ready_(bus, {runtime::kRoleRecorder, -1}),
       estop_(bus, "recorder"),
+      updates_(bus, "recorder"),
       waitset_(bus.participant()),
       rows_(scenario,
             static_cast<std::uint64_t>(
@@ -212,6 +215,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
   waitset_.attach(connectivity_reader_);
   waitset_.attach(command_reader_);
   waitset_.attach(run_end_.reader());
+  waitset_.attach(updates_.reader());
   waitset_.attach(stop_.guard());
 }
 
@@ -231,6 +235,9 @@ bool Recorder::Matched() const {
 }
 
 void Recorder::TakeAll() {
+  // Before the rows: an update due at tick k must be in before row k is assembled.
+  updates_.Poll(rows_.live(),
+                rows_.last_row_tick() ? static_cast<std::int64_t>(*rows_.last_row_tick()) + 1 : 0);
   const std::int64_t now_ns = runtime::MonotonicNs();
   const std::int64_t wall_ns = runtime::WallClockNs();
   std::uint64_t bad = 0;
@@ -321,6 +328,7 @@ int Recorder::Finish(const char* why) {
                  log_path.string());
     return runtime::kExitOk;
   }
+  WriteUpdates();
   sim::Summary summary = summary_.Finish();
   summary.updates = sim::UpdateMarks(rows_.live());
   summary.missing_ticks = gaps_.missing();
@@ -355,6 +363,23 @@ int Recorder::Finish(const char* why) {
                 options_.lockstep ? " (a lockstep record must be complete)" : "");
   }
   return gaps && options_.lockstep ? runtime::kExitFailure : runtime::kExitOk;
+}
+
+void Recorder::WriteUpdates() const {
+  if (updates_.added().empty()) return;
+  const auto path = options_.out_dir / "updates.yaml";
+  std::ofstream out(path);
+  out << "# The live updates (swarm set) of this run, as the coordinator accepted them: append\n"
+         "# these entries to the scenario's schedule: (by tick) and `swarm sim` replays the run.\n"
+         "schedule:\n";
+  for (const runtime::LiveUpdate& u : updates_.added()) {
+    out << "  # update " << u.sequence << ", " << u.request_id << " (" << u.source << ")\n";
+    std::istringstream entry(ScheduleEntryText(u.tick, u.yaml));
+    for (std::string line; std::getline(entry, line);) out << "  " << line << '\n';
+  }
+  if (!out) throw std::runtime_error("failed writing " + path.string());
+  spdlog::info("{} live update(s) ({} late); wrote {}", updates_.added().size(), updates_.late(),
+               path.string());
 }
 
 int Recorder::Run() {

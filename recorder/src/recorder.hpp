@@ -27,6 +27,7 @@
 #include "swarm/runtime/command_origin.hpp"
 #include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/latency_histogram.hpp"
+#include "swarm/runtime/live_update.hpp"
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/ready.hpp"
@@ -175,6 +176,8 @@ class Recorder {
   bool Matched() const;
   void Write(const sim::TickRecord& row);
   int Finish(const char* why);
+  /// DIR/updates.yaml: the live updates applied, as `schedule:` entries (none: no file).
+  void WriteUpdates() const;
 
   const Scenario& scenario_;
   IdIndex ids_;
@@ -188,7 +191,8 @@ class Recorder {
   runtime::RunEndWatch run_end_;
   dds::Reader<swarm_msg_ScenarioDoc> scenario_reader_;  ///< Only for run.mcap.
   runtime::ReadyAnnouncer ready_;
-  runtime::StopLatch estop_;  ///< Logs each emergency stop event (and holds the latch).
+  runtime::StopLatch estop_;         ///< Logs each emergency stop event (and holds the latch).
+  runtime::UpdateFollower updates_;  ///< Live updates (swarm set): rows and updates.yaml.
   dds::WaitSet waitset_;
   RowAssembler rows_;
   CommandLag lag_;

@@ -29,6 +29,11 @@ Bus::Bus(dds::Participant participant)
       scenario_(participant_, t::kScenario, &swarm_msg_ScenarioDoc_desc, t::LatchedQos()),
       run_control_(participant_, t::kRunControl, &swarm_msg_RunControl_desc, t::LatchedQos()),
       ready_(participant_, t::kReady, &swarm_msg_Ready_desc, t::LatchedQos()),
-      estop_(participant_, t::kEStop, &swarm_msg_EmergencyStop_desc, t::EStopWriterQos()) {}
+      estop_(participant_, t::kEStop, &swarm_msg_EmergencyStop_desc, t::EStopWriterQos()),
+      update_request_(participant_, t::kUpdateRequest, &swarm_msg_UpdateRequest_desc,
+                      t::LatchedQos()),
+      update_(participant_, t::kUpdate, &swarm_msg_Update_desc, t::LatchedQos()),
+      update_status_(participant_, t::kUpdateStatus, &swarm_msg_UpdateVerdict_desc,
+                     t::LatchedQos()) {}
 
 }  // namespace swarm::runtime

@@ -597,6 +597,17 @@ ScheduledUpdate LoadUpdateText(const std::string& yaml_text, const std::string& 
   }
 }
 
+std::string ScheduleEntryText(std::int64_t tick, const std::string& update_yaml) {
+  const YAML::Node update = YAML::Load(update_yaml);
+  YAML::Emitter out;
+  out << YAML::BeginSeq << YAML::BeginMap << YAML::Key << "tick" << YAML::Value << tick;
+  for (const auto& kv : update) {
+    out << YAML::Key << kv.first << YAML::Value << YAML::Flow << kv.second;
+  }
+  out << YAML::EndMap << YAML::EndSeq;
+  return std::string(out.c_str()) + "\n";
+}
+
 Scenario LoadScenarioFile(const std::string& path) {
   return Parse(Reader(path), Reader::LoadFile(path));
 }

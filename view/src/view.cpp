@@ -11,6 +11,7 @@
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/exit_codes.hpp"
+#include "swarm/runtime/live_update.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/view/foxglove_server.hpp"
 #include "swarm/view/messages.hpp"
@@ -90,6 +91,7 @@ int RunView(runtime::Bus& bus, const Scenario& scenario, const ViewOptions& opti
   waitset.attach(stop.guard());
 
   ViewModel model(scenario, options.command_timeout_s);
+  runtime::UpdateFollower updates(bus, "view");  // live goals (swarm set), shown from their tick
   const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(1.0 / options.rate_hz));
   auto next_publish = std::chrono::steady_clock::now();
@@ -100,6 +102,7 @@ int RunView(runtime::Bus& bus, const Scenario& scenario, const ViewOptions& opti
     waitset.wait(std::clamp(
         std::chrono::duration_cast<dds::Duration>(next_publish - std::chrono::steady_clock::now()),
         dds::Duration(0), kMaxSleep));
+    updates.Poll(model.live(), model.has_frame() ? static_cast<std::int64_t>(model.tick()) + 1 : 0);
     poses.take([&](const swarm_msg_PoseFrame& w, const dds_sample_info_t&) {
       model.OnPoseFrame(msg::FromWire(w), runtime::MonotonicNs());
       frame_wall_ns = runtime::WallClockNs();

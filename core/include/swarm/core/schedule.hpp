@@ -6,6 +6,7 @@
 /// switch at the same tick and a lockstep run equals `swarm sim` bit for bit.
 
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -28,6 +29,11 @@ class LiveScenario {
   const Scenario& Advance(std::int64_t tick);
   /// The scenario as of the last Advance().
   const Scenario& current() const { return current_; }
+  /// The scenario as it will stand at the start of `tick` (at or after the last Advance()) with
+  /// the updates pending now: what a new update for `tick` is checked against.
+  Scenario At(std::int64_t tick) const;
+  /// The tick of the last update still to come; nullopt when none is.
+  std::optional<std::int64_t> LastPendingTick() const;
   /// Adds a validated live update to the pending ones (kept in tick order, after pending ones of
   /// the same tick). One whose tick has passed is applied by the next Advance().
   void Add(ScheduledUpdate update);

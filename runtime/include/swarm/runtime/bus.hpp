@@ -29,6 +29,9 @@ class Bus {
   dds::Topic<swarm_msg_RunControl>& run_control() { return run_control_; }
   dds::Topic<swarm_msg_Ready>& ready() { return ready_; }
   dds::Topic<swarm_msg_EmergencyStop>& estop() { return estop_; }
+  dds::Topic<swarm_msg_UpdateRequest>& update_request() { return update_request_; }
+  dds::Topic<swarm_msg_Update>& update() { return update_; }
+  dds::Topic<swarm_msg_UpdateVerdict>& update_status() { return update_status_; }
 
  private:
   explicit Bus(dds::Participant participant);
@@ -41,6 +44,9 @@ class Bus {
   dds::Topic<swarm_msg_RunControl> run_control_;
   dds::Topic<swarm_msg_Ready> ready_;
   dds::Topic<swarm_msg_EmergencyStop> estop_;
+  dds::Topic<swarm_msg_UpdateRequest> update_request_;
+  dds::Topic<swarm_msg_Update> update_;
+  dds::Topic<swarm_msg_UpdateVerdict> update_status_;
 };
 
 }  // namespace swarm::runtime

@@ -15,13 +15,16 @@ namespace swarm::runtime::topics {
 using dds::Duration;
 using dds::Qos;
 
-inline constexpr const char* kPose = "swarm/pose";                  ///< swarm_msg_PoseFrame
-inline constexpr const char* kConnectivity = "swarm/connectivity";  ///< swarm_msg_Connectivity
-inline constexpr const char* kCommand = "swarm/command";            ///< swarm_msg_Command
-inline constexpr const char* kScenario = "swarm/scenario";          ///< swarm_msg_ScenarioDoc
-inline constexpr const char* kRunControl = "swarm/run_control";     ///< swarm_msg_RunControl
-inline constexpr const char* kReady = "swarm/ready";                ///< swarm_msg_Ready
-inline constexpr const char* kEStop = "swarm/estop";                ///< swarm_msg_EmergencyStop
+inline constexpr const char* kPose = "swarm/pose";                     ///< swarm_msg_PoseFrame
+inline constexpr const char* kConnectivity = "swarm/connectivity";     ///< swarm_msg_Connectivity
+inline constexpr const char* kCommand = "swarm/command";               ///< swarm_msg_Command
+inline constexpr const char* kScenario = "swarm/scenario";             ///< swarm_msg_ScenarioDoc
+inline constexpr const char* kRunControl = "swarm/run_control";        ///< swarm_msg_RunControl
+inline constexpr const char* kReady = "swarm/ready";                   ///< swarm_msg_Ready
+inline constexpr const char* kEStop = "swarm/estop";                   ///< swarm_msg_EmergencyStop
+inline constexpr const char* kUpdateRequest = "swarm/update_request";  ///< swarm_msg_UpdateRequest
+inline constexpr const char* kUpdate = "swarm/update";                 ///< swarm_msg_Update
+inline constexpr const char* kUpdateStatus = "swarm/update_status";    ///< swarm_msg_UpdateVerdict
 
 /// The partition robot `robot_id`'s commands travel in on swarm/command ("robot-K"): DDS
 /// access control grants publishing per topic and partition, so agent K's permissions allow
@@ -64,7 +67,8 @@ Qos CommandWriterQos(const std::vector<int>& robot_ids,
 Qos CommandReaderQos(int32_t depth, std::optional<int> robot_id = std::nullopt,
                      std::optional<Duration> deadline = std::nullopt);
 
-/// swarm/scenario, swarm/run_control and swarm/ready (keyed: per process): reliable,
+/// swarm/scenario, swarm/run_control, swarm/ready (keyed: per process) and the three live
+/// update topics (keyed per request or update, so each is kept): reliable,
 /// transient-local, keep-last 1, so a process that joins late still receives the current
 /// scenario, the run's end and who is ready.
 Qos LatchedQos();

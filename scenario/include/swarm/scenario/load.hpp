@@ -104,11 +104,16 @@ Scenario LoadScenarioFile(const std::string& path);
 /// Same, from YAML text; `source_name` is used as the file name in messages.
 Scenario LoadScenarioText(const std::string& yaml_text, const std::string& source_name);
 
-/// A live update (for a future `swarm set`; README): a mapping with the keys of a schedule entry
+/// A live update (`swarm set`; README): a mapping with the keys of a schedule entry
 /// but the time (goals | formation, gains), checked as a schedule entry against `scenario` as it
 /// stands when the update applies. Throws ScenarioError naming `source_name`; the returned
 /// update has tick and sequence 0 (the caller sets them).
 ScheduledUpdate LoadUpdateText(const std::string& yaml_text, const std::string& source_name,
                                const Scenario& scenario);
+
+/// `update_yaml` (a text LoadUpdateText accepted) as one entry of a scenario's `schedule:` at
+/// `tick`: a YAML block sequence item ("- tick: ..." and the update's keys), one line per key,
+/// so a run's live updates can be appended to its scenario and replayed by `swarm sim`.
+std::string ScheduleEntryText(std::int64_t tick, const std::string& update_yaml);
 
 }  // namespace swarm

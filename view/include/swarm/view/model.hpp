@@ -86,6 +86,9 @@ class ViewModel {
   bool TakeChanged();
 
   const Scenario& scenario() const { return *scenario_; }
+  /// The goals and gains as of the newest frame; live updates (swarm set) are added here and
+  /// shown from their tick on. A new run starts over from the scenario.
+  LiveScenario& live() { return live_; }
   const std::vector<RobotState>& robots() const { return robots_; }
   std::uint64_t tick() const { return tick_; }
   bool has_frame() const { return frames_ > 0; }
