@@ -4,9 +4,15 @@
 // added to the test's own namespace, so no traffic can leave the lab, and the destructor kills
 // every process left in the namespaces and deletes them (their veths go with them).
 // Needs root (CAP_SYS_ADMIN, CAP_NET_ADMIN) and iproute2; Unavailable() says why not.
+// Used by the multi-host tests and by bench/estop_latency.cpp (--mode netns).
 
+#include <fcntl.h>
+#include <sched.h>
 #include <unistd.h>
 
+#include <cassert>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -67,6 +73,35 @@ class NetnsLab {
   std::string Namespace(const std::string& host) const { return prefix_ + host; }
   const std::string& Address(const std::string& host) const { return address_.at(host); }
 
+  /// The calling thread inside a host's namespace while it lives, back in its own after: what
+  /// the thread creates meanwhile (a DDS domain's sockets and threads) is on that host. Drop it
+  /// before the lab, whose removal kills every process left in the namespaces.
+  class Entered {
+   public:
+    explicit Entered(const std::string& ns) : home_(open("/proc/thread-self/ns/net", O_RDONLY)) {
+      const int target = open(("/run/netns/" + ns).c_str(), O_RDONLY);
+      const bool entered = home_ >= 0 && target >= 0 && setns(target, CLONE_NEWNET) == 0;
+      const std::string why = std::strerror(errno);
+      if (target >= 0) close(target);
+      if (!entered) {
+        if (home_ >= 0) close(home_);
+        throw std::runtime_error("entering network namespace " + ns + ": " + why);
+      }
+    }
+    ~Entered() {
+      [[maybe_unused]] const int back = setns(home_, CLONE_NEWNET);
+      assert(back == 0);
+      close(home_);
+    }
+    Entered(const Entered&) = delete;
+    Entered& operator=(const Entered&) = delete;
+
+   private:
+    int home_;
+  };
+  /// Enters the host's namespace (see Entered).
+  Entered Enter(const std::string& host) const { return Entered(Namespace(host)); }
+
   /// `ip link set net0 down|up` inside the host.
   void LinkDown(const std::string& host) {
     Run("ip -n " + Namespace(host) + " link set net0 down");
@@ -75,9 +110,9 @@ class NetnsLab {
   /// Token-bucket rate limit on the host's outgoing traffic; the error (e.g. a kernel without
   /// sch_tbf) or nullopt.
   std::optional<std::string> RateLimit(const std::string& host, const std::string& rate) {
-    const auto r = RunCommand("ip netns exec " + Namespace(host) +
-                              " tc qdisc add dev net0 root tbf rate " + rate +
-                              " burst 32kbit latency 200ms");
+    const auto r =
+        RunCommand("ip netns exec " + Namespace(host) + " tc qdisc add dev net0 root tbf rate " +
+                   rate + " burst 32kbit latency 200ms");
     if (r.exit_code == 0) return std::nullopt;
     return "tc qdisc add ... tbf failed: " + r.output;
   }
