@@ -41,12 +41,21 @@ target_link_libraries(swarm_bench_mocap PRIVATE swarm::mocap swarm::runtime swar
 add_dependencies(swarm_bench_mocap swarm-mocap swarm_bench_ddsping)
 
 # swarm_bench_estop: swarm/estop -> Drive Direct 0 0 on a fake Create's serial line and -> zero
-# Twist at a ROS 2 reader, through two real swarm-driver processes (100 trials by default). Not in
-# ctest; see docs/benchmarks.md, "Emergency stop".
+# Twist at a ROS 2 reader, through two real swarm-driver processes (100 trials by default), on
+# loopback and/or across network-namespace hosts (--mode; the multi-host tests' NetnsLab and the
+# DDS configuration `swarm deploy` emits). See docs/benchmarks.md, "Emergency stop".
 add_executable(swarm_bench_estop estop_latency.cpp)
 target_include_directories(swarm_bench_estop PRIVATE ${PROJECT_SOURCE_DIR}/tests
                                                      ${PROJECT_SOURCE_DIR}/tests/driver)
-target_compile_definitions(swarm_bench_estop PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(swarm_bench_estop PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                     SWARM_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 target_link_libraries(swarm_bench_estop PRIVATE swarm::driver swarm::runtime swarm::scenario
-                                                swarm::launch swarm::dds swarm::idl)
+                                                swarm::deploy swarm::launch swarm::dds swarm::idl)
 add_dependencies(swarm_bench_estop swarm-driver)
+if(SWARM_BUILD_TESTS)
+  # The netns mode end to end (a few trials; passes when every stop reached both robots, no
+  # time asserted). Skipped (77) only when network namespaces cannot be made (not root).
+  add_test(NAME estop_netns_test COMMAND swarm_bench_estop --mode netns --trials 5 --domain 226)
+  set_tests_properties(estop_netns_test PROPERTIES LABELS integration TIMEOUT 120
+                                                   SKIP_RETURN_CODE 77)
+endif()
