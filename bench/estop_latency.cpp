@@ -13,6 +13,7 @@
 // cannot be made here; 2: bad flags; 1: a measurement failed (logs named on stderr).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -298,16 +299,16 @@ int main(int argc, char** argv) {
 
   const auto dir = fs::temp_directory_path() / ("swarm_bench_estop." + std::to_string(getpid()));
   try {
-    const auto run = [&](const char* name, auto measure, int d) {
+    const auto run = [&](const char* name, auto measure) {
       fs::create_directories(dir / name);
-      const auto samples = measure(bin, dir / name, d, trials);
+      const auto samples = measure(bin, dir / name, domain, trials);
       if (!samples) return false;
       Print(std::string(name) + ": stop -> Drive Direct 0 0 (fake Create)", samples->oi_ms);
       Print(std::string(name) + ": stop -> zero Twist (ROS 2 reader)", samples->twist_ms);
       return true;
     };
-    if (mode != "netns" && !run("loopback", MeasureLoopback, domain)) return 1;
-    if (mode != "loopback" && !run("netns", MeasureNetns, domain)) return 1;
+    if (mode != "netns" && !run("loopback", MeasureLoopback)) return 1;
+    if (mode != "loopback" && !run("netns", MeasureNetns)) return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarm_bench_estop: %s (logs in %s)\n", e.what(), dir.c_str());
     return 1;
