@@ -35,3 +35,11 @@ swarm_add_gtest(integration_realtime_test
   LABELS slow
   TIMEOUT 240)
 add_dependencies(integration_realtime_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
+
+# swarm set against a lockstep run: new formations reached, bad updates refused, the record
+# replays in swarm sim byte for byte. DDS domain 87.
+swarm_add_gtest(integration_live_update_test
+  SOURCES live_update_test.cpp
+  LIBS swarm::scenario swarm::launch nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 300)

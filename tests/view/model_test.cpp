@@ -194,5 +194,22 @@ TEST(ViewModel, ShowsAScheduledUpdatesGoalsFromItsTickOn) {
   EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
 }
 
+TEST(ViewModel, ShowsALiveUpdatesGoalsFromItsTickOnAndMakesRoomForThem) {
+  const Scenario s = Line();
+  ViewModel m(s);
+  EXPECT_LT(m.arena().max_x_m, 9.0);
+  ScheduledUpdate u;
+  u.tick = 30;
+  u.sequence = 1;
+  u.goals = {{1, Eigen::Vector2d(9.0, -4.0)}};
+  m.live().Add(u);  // as the view's UpdateFollower adds what swarm/update brings
+  m.OnPoseFrame(Frame(29, Start()), 0);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(2.0, 1.0));
+  m.OnPoseFrame(Frame(30, Start()), 10 * kMs);
+  EXPECT_EQ(*m.robots()[1].goal_m, Eigen::Vector2d(9.0, -4.0));
+  EXPECT_GE(m.arena().max_x_m, 9.0);
+  EXPECT_LE(m.arena().min_y_m, -4.0);
+}
+
 }  // namespace
 }  // namespace swarm::view

@@ -60,7 +60,12 @@ void ViewModel::OnPoseFrame(const msg::PoseFrame& frame, std::int64_t mono_ns) {
   }
   // The goals of this tick: a scheduled update shows its new goals from its tick on.
   const Scenario& now = live_.Advance(static_cast<std::int64_t>(r.tick));
-  for (std::size_t k = 0; k < robots_.size(); ++k) robots_[k].goal_m = now.robots[k].goal_m;
+  const double margin = std::max(0.5, now.controller.avoidance.R_m);
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    robots_[k].goal_m = now.robots[k].goal_m;
+    // A live update's goals (swarm set) were not known when the arena was first sized.
+    if (const auto& g = robots_[k].goal_m) Include(arena_, g->x(), g->y(), margin);
+  }
   dropped_ += static_cast<std::uint64_t>(r.dropped_nonfinite + r.dropped_unknown_id);
   for (std::size_t k = 0; k < robots_.size(); ++k) {
     robots_[k].invalid = !r.present[k];

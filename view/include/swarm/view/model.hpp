@@ -71,6 +71,8 @@ class ViewModel {
   /// `scenario` must outlive the model. `command_timeout_s`: as the world's (simworld's
   /// --command-timeout), for marking stale robots.
   explicit ViewModel(const Scenario& scenario, double command_timeout_s = 0.5);
+  /// A temporary scenario would dangle.
+  ViewModel(Scenario&& scenario, double command_timeout_s = 0.5) = delete;
 
   /// A frame received at `mono_ns` (runtime::MonotonicNs). Entries with NaN/inf or unknown ids
   /// are dropped and counted; a robot without a valid entry is marked invalid. A tick lower

@@ -1,0 +1,130 @@
+// `swarm set` against a lockstep `swarm run` of experiment 2 (four unicycles, 60 s): the robots
+// reach the paper's square, then a bigger square and then a line commanded while the run goes,
+// with connectivity kept at every tick; bad updates are refused with their reason and change
+// nothing; the run's record (summary.json, updates.yaml) has the two updates, and `swarm sim` of
+// the scenario with updates.yaml appended writes the same log.csv byte for byte, so every
+// process switched at the tick the coordinator gave. DDS domain 87.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/child.hpp"
+#include "support/files.hpp"
+#include "support/process.hpp"
+#include "support/run_log.hpp"
+#include "swarm/core/schedule.hpp"
+#include "swarm/scenario/load.hpp"
+
+namespace swarm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using testing::Child;
+using testing::Program;
+
+constexpr int kDomain = 87;
+constexpr std::int64_t kSquareTick = 2500;  // 25 s: the paper's square is reached by 20 s
+constexpr std::int64_t kLineTick = 4000;    // 40 s
+
+std::string Set(const std::string& args) {
+  return Program("swarm") + " set --domain " + std::to_string(kDomain) + " --timeout 120 " + args;
+}
+
+TEST(LiveUpdate, FormationsCommandedDuringALockstepRunAreReachedAndReplayBySwarmSim) {
+  const fs::path dir = fs::temp_directory_path() / ("swarm_live_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path scenario = testing::ShortScenario(dir, "experiment2", 60.0);
+
+  // The first request goes out before the run: it is latched until a coordinator answers. A
+  // bigger square, from a file, with a lower alpha_bar: its D is below the paper's 1, and by
+  // Remark 1 only a goal with D >= alpha_bar is reached exactly (sides < rho2 keep it connected).
+  const fs::path square = dir / "square.yaml";
+  std::ofstream(square) << "formation: {kind: square, side: 1.7}\ngains: {alpha_bar: 0.05}\n";
+  Child first("swarm set square",
+              {Program("swarm"), "set", "--domain", std::to_string(kDomain), "--timeout", "120",
+               "--at-tick", std::to_string(kSquareTick), "goals", square.string()},
+              dir / "set-square.log");
+  Child run("swarm run",
+            {Program("swarm"), "run", scenario.string(), "--out", (dir / "out").string(),
+             "--lockstep", "--domain", std::to_string(kDomain)},
+            dir / "run.log");
+  ASSERT_EQ(testing::WaitExit(first, 180s), 0) << testing::ReadText(dir / "set-square.log");
+  EXPECT_NE(testing::ReadText(dir / "set-square.log")
+                .find("accepted as update 1: applies from tick " + std::to_string(kSquareTick)),
+            std::string::npos)
+      << testing::ReadText(dir / "set-square.log");
+
+  // Refused: radii out of order, an unknown robot. Nothing changes (checked by the replay).
+  const auto radii = testing::RunCommand(Set("gains rho1=3"));
+  EXPECT_EQ(radii.exit_code, 2) << radii.output;
+  EXPECT_NE(radii.output.find("refused by the coordinator: swarm set gains:1:15: gains.rho1 = 3: "
+                              "must be smaller than rho2 (2.3)"),
+            std::string::npos)
+      << radii.output;
+  const fs::path unknown = dir / "unknown.yaml";
+  std::ofstream(unknown) << "goals:\n  - {id: 9, goal: [0.0, 0.0]}\n";
+  const auto id = testing::RunCommand(Set("goals " + unknown.string()));
+  EXPECT_EQ(id.exit_code, 2) << id.output;
+  EXPECT_NE(id.output.find(unknown.string() + ":2:10: goals[0].id = 9: no robot has this id"),
+            std::string::npos)
+      << id.output;
+
+  // A line, through the command's own flags.
+  const auto line = testing::RunCommand(
+      Set("--at-tick " + std::to_string(kLineTick) + " goals --formation line --spacing 1.0"));
+  ASSERT_EQ(line.exit_code, 0) << line.output;
+  EXPECT_NE(
+      line.output.find("accepted as update 2: applies from tick " + std::to_string(kLineTick)),
+      std::string::npos)
+      << line.output << " (did the run pass tick " << kLineTick << " already?)";
+
+  ASSERT_EQ(testing::WaitExit(run, 300s), 0) << testing::ReadText(dir / "run.log");
+  const fs::path out = dir / "out";
+  const auto summary = nlohmann::json::parse(testing::ReadText(out / "summary.json"));
+  ASSERT_EQ(summary["updates"].size(), 2u) << summary.dump(2);
+  EXPECT_EQ(summary["updates"][0]["tick"], kSquareTick);
+  EXPECT_EQ(summary["updates"][1]["tick"], kLineTick);
+  EXPECT_EQ(summary["disconnected_ticks"], 0);
+  EXPECT_EQ(summary["collisions"], 0);
+  EXPECT_LT(summary["max_final_goal_error"].get<double>(), 1e-6) << "the line";
+
+  // Each formation is reached before the next is commanded, and lambda2 > 0 at every tick.
+  const fs::path replay = dir / "replay.yaml";
+  std::ofstream(replay) << testing::ReadText(scenario) << testing::ReadText(out / "updates.yaml");
+  LiveScenario live(LoadScenarioFile(replay.string()));
+  const testing::CsvLog log = testing::ReadCsvLog((out / "log.csv").string());
+  ASSERT_EQ(log.rows.size(), 6001u);
+  for (std::int64_t tick : {kSquareTick - 1, kLineTick - 1, std::int64_t{6000}}) {
+    const Scenario& s = live.Advance(tick);
+    for (const RobotSpec& r : s.robots) {
+      const std::string rid = std::to_string(r.id);
+      const auto& row = log.rows[static_cast<std::size_t>(tick)];
+      EXPECT_LT(std::hypot(row[log.Column("x_" + rid)] - r.goal_m->x(),
+                           row[log.Column("y_" + rid)] - r.goal_m->y()),
+                1e-3)
+          << "robot " << rid << " at tick " << tick;
+    }
+  }
+  ASSERT_EQ(live.applied().size(), 2u) << "updates.yaml replays both updates";
+  double min_lambda2 = INFINITY;
+  for (const auto& row : log.rows) min_lambda2 = std::min(min_lambda2, row[log.Column("lambda2")]);
+  EXPECT_GT(min_lambda2, 0.01);
+  RecordProperty("min_lambda2", std::to_string(min_lambda2));
+
+  // swarm sim with the recorded updates as the scenario's schedule: the same log, byte for byte.
+  const auto sim = testing::RunCommand(Program("swarm") + " sim " + replay.string() + " --out " +
+                                       (dir / "sim").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_TRUE(testing::ReadText(dir / "sim" / "log.csv") == testing::ReadText(out / "log.csv"))
+      << "the lockstep run's log.csv differs from swarm sim's with the recorded schedule";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace swarm
