@@ -313,6 +313,17 @@ void Recorder::Write(const sim::TickRecord& row) {
 int Recorder::Finish(const char* why) {
   rows_.Emit(/*flush_all=*/true, [&](const sim::TickRecord& r) { Write(r); });
   log_.Close();
+  // The live updates: DIR/updates.yaml and the same text attached to run.mcap.
+  const std::string updates = UpdatesYaml();
+  if (!updates.empty()) {
+    const auto path = options_.out_dir / "updates.yaml";
+    std::ofstream out(path);
+    out << updates;
+    if (!out) throw std::runtime_error("failed writing " + path.string());
+    run_file_.Updates(updates, runtime::WallClockNs());
+    spdlog::info("{} live update(s) ({} late); wrote {}", updates_.added().size(), updates_.late(),
+                 path.string());
+  }
   run_file_.Close();
   // Only a run that ended has a known last tick; a stopped recorder records what it saw.
   if (end_) gaps_.OnEnd(end_->tick);
@@ -328,7 +339,6 @@ int Recorder::Finish(const char* why) {
                  log_path.string());
     return runtime::kExitOk;
   }
-  WriteUpdates();
   sim::Summary summary = summary_.Finish();
   summary.updates = sim::UpdateMarks(rows_.live());
   summary.missing_ticks = gaps_.missing();
@@ -365,10 +375,9 @@ int Recorder::Finish(const char* why) {
   return gaps && options_.lockstep ? runtime::kExitFailure : runtime::kExitOk;
 }
 
-void Recorder::WriteUpdates() const {
-  if (updates_.added().empty()) return;
-  const auto path = options_.out_dir / "updates.yaml";
-  std::ofstream out(path);
+std::string Recorder::UpdatesYaml() const {
+  if (updates_.added().empty()) return {};
+  std::ostringstream out;
   out << "# The live updates (swarm set) of this run, as the coordinator accepted them: append\n"
          "# these entries to the scenario's schedule: (by tick) and `swarm sim` replays the run.\n"
          "schedule:\n";
@@ -377,9 +386,7 @@ void Recorder::WriteUpdates() const {
     std::istringstream entry(ScheduleEntryText(u.tick, u.yaml));
     for (std::string line; std::getline(entry, line);) out << "  " << line << '\n';
   }
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-  spdlog::info("{} live update(s) ({} late); wrote {}", updates_.added().size(), updates_.late(),
-               path.string());
+  return out.str();
 }
 
 int Recorder::Run() {

@@ -176,8 +176,8 @@ class Recorder {
   bool Matched() const;
   void Write(const sim::TickRecord& row);
   int Finish(const char* why);
-  /// DIR/updates.yaml: the live updates applied, as `schedule:` entries (none: no file).
-  void WriteUpdates() const;
+  /// The live updates applied, as `schedule:` entries ("" when none).
+  std::string UpdatesYaml() const;
 
   const Scenario& scenario_;
   IdIndex ids_;

@@ -80,6 +80,12 @@ void RunFileWriter::Row(const sim::TickRecord& row, std::int64_t log_ns) {
   Put(log_, log_ns, log_ns, LogRowJson(row, *scenario_));
 }
 
+void RunFileWriter::Updates(const std::string& schedule_yaml, std::int64_t log_ns) {
+  mcap_.WriteAttachment(kUpdatesAttachment, "application/yaml",
+                        static_cast<std::uint64_t>(std::max<std::int64_t>(log_ns, 0)), 0,
+                        schedule_yaml);
+}
+
 void RunFileWriter::Close() { mcap_.Close(); }
 
 RunFile ReadRunFile(const std::filesystem::path& path) {

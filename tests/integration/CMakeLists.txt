@@ -40,6 +40,6 @@ add_dependencies(integration_realtime_test swarm swarm-simworld swarm-coordinato
 # replays in swarm sim byte for byte. DDS domain 87.
 swarm_add_gtest(integration_live_update_test
   SOURCES live_update_test.cpp
-  LIBS swarm::scenario swarm::launch nlohmann_json::nlohmann_json
+  LIBS swarm::scenario swarm::launch swarm::runlog_run nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)

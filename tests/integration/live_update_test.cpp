@@ -17,6 +17,8 @@
 #include "support/process.hpp"
 #include "support/run_log.hpp"
 #include "swarm/core/schedule.hpp"
+#include "swarm/runlog/mcap.hpp"
+#include "swarm/runlog/run_file.hpp"
 #include "swarm/scenario/load.hpp"
 
 namespace swarm {
@@ -116,6 +118,14 @@ TEST(LiveUpdate, FormationsCommandedDuringALockstepRunAreReachedAndReplayBySwarm
   for (const auto& row : log.rows) min_lambda2 = std::min(min_lambda2, row[log.Column("lambda2")]);
   EXPECT_GT(min_lambda2, 0.01);
   RecordProperty("min_lambda2", std::to_string(min_lambda2));
+
+  // run.mcap carries the same updates as an attachment.
+  std::string attached;
+  const runlog::McapReader mcap(out / "run.mcap");
+  for (const runlog::McapAttachment& a : mcap.attachments()) {
+    if (a.name == runlog::kUpdatesAttachment) attached = a.data;
+  }
+  EXPECT_EQ(attached, testing::ReadText(out / "updates.yaml"));
 
   // swarm sim with the recorded updates as the scenario's schedule: the same log, byte for byte.
   const auto sim = testing::RunCommand(Program("swarm") + " sim " + replay.string() + " --out " +

@@ -8,7 +8,8 @@
 /// Times: log_time is the recorder's wall clock when it took the sample (ns since the epoch),
 /// publish_time the writer's DDS source timestamp; a swarm/log row has the time it was
 /// written as both. Attachment "scenario.yaml" (media type application/yaml): the text of the
-/// first swarm/scenario sample; metadata "swarm.run": scenario name, robot ids, rate, model.
+/// first swarm/scenario sample; attachment "updates.yaml" (when the run had live updates): the
+/// recorder's updates.yaml; metadata "swarm.run": scenario name, robot ids, rate, model.
 /// Chunks are zstd-compressed.
 
 #include <cstdint>
@@ -28,6 +29,8 @@ namespace swarm::runlog {
 inline constexpr const char* kLogTopic = "swarm/log";
 /// Name of the scenario attachment.
 inline constexpr const char* kScenarioAttachment = "scenario.yaml";
+/// Name of the live updates' attachment.
+inline constexpr const char* kUpdatesAttachment = "updates.yaml";
 
 /// Writes run.mcap as samples arrive. Not copyable; movable.
 class RunFileWriter {
@@ -47,6 +50,8 @@ class RunFileWriter {
                    std::int64_t source_ns);
   void RunControl(const swarm_msg_RunControl& sample, std::int64_t log_ns, std::int64_t source_ns);
   void Row(const sim::TickRecord& row, std::int64_t log_ns);
+  /// Attaches the run's live updates as updates.yaml (once, before Close()).
+  void Updates(const std::string& schedule_yaml, std::int64_t log_ns);
   /// Finishes the file (summary, footer); throws std::runtime_error on a failed write.
   void Close();
 
