@@ -12,6 +12,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "swarm/runtime/clock.hpp"
 
@@ -110,6 +111,8 @@ std::int64_t VrpnConnection::next_step_ns() const {
 void VrpnConnection::WarnSilentBodies() {
   silent_checked_ = true;
   const std::vector<std::string> senders = session_.SenderNames();
+  std::set<std::string> reporting;  // trackers with at least one report, sorted
+  for (const auto& [seen, n] : session_.seen()) reporting.insert(seen.first);
   for (const auto& [key, robot] : bodies_) {
     const auto& [tracker, sensor] = key;
     if (session_.seen().count(key) != 0) continue;
@@ -119,6 +122,16 @@ void VrpnConnection::WarnSilentBodies() {
           "tracker server {} has no tracker named '{}' (its trackers: {}): robot {} (sensor {}) "
           "never reports; check the name in the config's address",
           label_, tracker, Join(senders), robot, sensor);
+      continue;
+    }
+    if (reporting.count(tracker) == 0) {
+      // The vrpn library's server registers every sender name a client describes and
+      // describes it back, so a described name proves nothing: only reports do.
+      spdlog::warn(
+          "tracker server {}: tracker '{}' has sent no report {} s after connecting: robot {} "
+          "(sensor {}) never reports; the server has no tracker of that name or it sees none of "
+          "its bodies (trackers reporting here: {}); check the name in the config's address",
+          label_, tracker, kSilentBodyS, robot, sensor, Join({reporting.begin(), reporting.end()}));
       continue;
     }
     std::vector<std::string> reported;

@@ -3,7 +3,8 @@
 // exchange, sender/type descriptions with ids deliberately different from the client's, then
 // whatever the test sends (Pos_Quat reports, other message types, raw garbage). It can drop its
 // client (or reset it), close entirely (the server "goes away") and listen again on the same
-// port.
+// port. EchoSenders() makes it describe back the client's sender names, as the real
+// vrpn_server does.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -11,6 +12,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstring>
@@ -84,9 +86,9 @@ class TestVrpnServer {
       got += static_cast<std::size_t>(n);
     }
     client_cookie_.assign(cookie, sizeof cookie);
+    // Cookie and descriptions in one Send: its Drain cannot eat the client's answer to them.
     const std::string ours = mocap::vrpn::MakeCookie();
-    Send(std::vector<std::uint8_t>(ours.begin(), ours.end()));
-    std::vector<std::uint8_t> out;
+    std::vector<std::uint8_t> out(ours.begin(), ours.end());
     for (const auto& d :
          {mocap::vrpn::EncodeDescription(true, 0, "VRPN Control"),
           mocap::vrpn::EncodeDescription(true, kTrackerSender, "Tracker0"),
@@ -95,9 +97,18 @@ class TestVrpnServer {
           mocap::vrpn::EncodeDescription(false, kPingType, "vrpn_Base ping_message")}) {
       out.insert(out.end(), d.begin(), d.end());
     }
+    for (std::size_t i = 0; i < echoed_.size(); ++i) AppendEcho(i, out);
     Send(out);
-    return true;
+    return !echo_ || EchoClientSenders();
   }
+
+  /// From now on, behave as a server built on the vrpn library (vrpn_Connection::
+  /// register_sender): Accept reads the client's descriptions and describes back, with a new
+  /// id, every sender name it does not have; such a name stays registered, so later clients
+  /// find it among the first descriptions, as the real vrpn_server does until it restarts.
+  void EchoSenders() { echo_ = true; }
+  /// The names registered that way, in order.
+  const std::vector<std::string>& echoed() const { return echoed_; }
 
   const std::string& client_cookie() const { return client_cookie_; }
 
@@ -161,7 +172,39 @@ class TestVrpnServer {
   }
 
  private:
+  static constexpr std::int32_t kFirstEchoSender = 20;
+
   void Listen(int port) { listen_ = ListenLoopback(port, 0, port_); }
+  void AppendEcho(std::size_t i, std::vector<std::uint8_t>& out) const {
+    const auto d =
+        mocap::vrpn::EncodeDescription(true, kFirstEchoSender + std::int32_t(i), echoed_[i]);
+    out.insert(out.end(), d.begin(), d.end());
+  }
+  /// Reads the client's descriptions up to its (last) type description, then describes back
+  /// the sender names it lacks; false if the client sent none within the receive timeout.
+  bool EchoClientSenders() {
+    mocap::vrpn::StreamParser parser;
+    mocap::vrpn::Message m;
+    std::vector<std::uint8_t> out;
+    for (bool types = false; !types;) {
+      std::uint8_t buf[4096];
+      const ssize_t n = ::recv(client_, buf, sizeof buf, 0);
+      if (n <= 0) return false;
+      parser.Feed(buf, std::size_t(n));
+      while (parser.Next(m) == mocap::vrpn::StreamParser::Status::kMessage) {
+        types = types || m.type == mocap::vrpn::kTypeDescription;
+        const auto name = mocap::vrpn::DecodeDescription(m.body);
+        if (m.type != mocap::vrpn::kSenderDescription || !name || *name == "Tracker0" ||
+            *name == "Other0" ||
+            std::find(echoed_.begin(), echoed_.end(), *name) != echoed_.end()) {
+          continue;
+        }
+        echoed_.push_back(*name);
+        AppendEcho(echoed_.size() - 1, out);
+      }
+    }
+    return out.empty() || Send(out);
+  }
   /// Reads and discards what the client sent (its descriptions).
   void Drain() {
     std::uint8_t buf[4096];
@@ -173,6 +216,8 @@ class TestVrpnServer {
   int client_ = -1;
   int port_ = 0;
   std::string client_cookie_;
+  bool echo_ = false;
+  std::vector<std::string> echoed_;
 };
 
 /// A TCP server on loopback that is not a VRPN server: it accepts, reads what each client

@@ -377,6 +377,40 @@ TEST_F(VrpnConnectionSilentBodiesTest, TrackersAndSensorsThatNeverReportAreNamed
   EXPECT_EQ(Count(log_.text(), "robot 7"), 0u) << log_.text();
 }
 
+// The same config against a server that describes back every sender name its client describes,
+// as the real vrpn_server does (checked with scripts/vrpn-real-check.sh): Tracker1 is then
+// "described" though the server has no such tracker. It is still named at warning as never
+// reporting, with the trackers that do report, not as a tracker whose sensor number is wrong;
+// and again on a new connection, where the server lists the name it registered among its own.
+TEST_F(VrpnConnectionSilentBodiesTest, ANameTheServerDescribesBackButNeverReportsIsNamed) {
+  server_.EchoSenders();
+  const std::string misnamed = "[warning] tracker server " + connection_.label() +
+                               ": tracker 'Tracker1' has sent no report 1 s after connecting: "
+                               "robot 8 (sensor 0) never reports; the server has no tracker of "
+                               "that name or it sees none of its bodies (trackers reporting "
+                               "here: Tracker0)";
+  const std::int64_t grace = static_cast<std::int64_t>(kSilentBodyS * 1e9);
+  for (int connection = 1; connection <= 2; ++connection) {
+    ASSERT_TRUE(ConnectAndHandshake()) << log_.text();
+    EXPECT_EQ(server_.echoed(), std::vector<std::string>{"Tracker1"});
+    // After the echo on the same stream: read once this report is.
+    server_.SendPose(0, {1.0, 2.0, 0.0}, {0, 0, 0, 1});
+    ASSERT_TRUE(PumpUntil([&] {
+      return connection_.counters().reports == std::uint64_t(connection);
+    })) << log_.text();
+    now_ += grace;
+    connection_.Step(now_);
+    const std::string log = log_.text();
+    EXPECT_EQ(Count(log, misnamed), std::size_t(connection)) << log;
+    EXPECT_EQ(Count(log, "robot 9) has sent no report"), std::size_t(connection)) << log;
+    EXPECT_EQ(Count(log, "has no tracker named"), 0u) << log;
+    EXPECT_EQ(Count(log, "robot 8) has sent no report"), 0u) << "not a sensor problem: " << log;
+    server_.DropClient();
+    ASSERT_TRUE(PumpUntil([&] { return connection_.idle(); }));
+    now_ += 100 * kMs;
+  }
+}
+
 // A TCP server that accepts and reads our cookie but never answers: each attempt ends
 // handshake_timeout after it began (not before), at warning the first time and at debug while
 // the reason stays the same, and the retries follow the backoff (0.1, 0.2, 0.4 s).

@@ -21,8 +21,10 @@
 ///    retried with the backoff.
 ///  - kSilentBodyS after the handshake, every configured body that has sent no report is a
 ///    warning naming the tracker, sensor and robot, and either the server's trackers (when it
-///    has no tracker of that name) or the sensors the tracker does report; once per connection,
-///    and an info line when such a body reports after all.
+///    never described a tracker of that name), the trackers that do report (when the tracker
+///    was described but sent nothing: a server built on the vrpn library describes back every
+///    name a client asks for, so a misspelt name looks like this) or the sensors the tracker
+///    does report; once per connection, and an info line when such a body reports after all.
 ///  - A report of a tracker or sensor not in the config: "dropped a report: unknown sensor S of
 ///    tracker 'T'" at most once a second per tracker and sensor (counted).
 
