@@ -14,7 +14,7 @@
 #     warning, and it is retried with the backoff.
 # Prints every check and the log lines it matched; exits 0 if all pass, 1 if one fails, 2 on
 # bad usage or a failed build. Everything listens on 127.0.0.1; DDS is pinned to lo with the
-# discovery tag SWARM_DDS_TAG (default vrpn-real-check) on domain SWARM_VRPN_DOMAIN (default
+# discovery tag SWARM_DDS_TAG (default vrpn-real-check-PID) on domain SWARM_VRPN_DOMAIN (default
 # 228). The binaries come from SWARM_BIN_DIR (default build/bin). Needs cmake, a C++ compiler
 # and python3 (the two fake servers). KEEP=1 keeps the temporary directory.
 set -euo pipefail
@@ -42,7 +42,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface \
-name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>${SWARM_DDS_TAG:-vrpn-real-check}\
+name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>${SWARM_DDS_TAG:-vrpn-real-check-$$}\
 </Tag></Discovery></Domain></CycloneDDS>"
 domain=${SWARM_VRPN_DOMAIN:-228}
 
@@ -263,40 +263,35 @@ else
 fi
 show_if_failed "$since" "$log" "$work/recorder.log" "$work/vrpn-server.log"
 
-# --- c: not a VRPN server --------------------------------------------------------------------
-port=$(free_port)
-label=127.0.0.1:$port
-sed "s/127.0.0.1:[0-9]*/$label/; /Spin\|Robot9/,+1d" "$work/mocap.yaml" >"$work/other.yaml"
-echo "case c: an HTTP-like server on $label"
+# --- c, d: TCP servers that are not VRPN ----------------------------------------------------
+# not_vrpn CASE MODE SECONDS REASON: the bridge (Tracker0 only) against fake_server MODE for
+# SECONDS: REASON at warning once, then at debug with the backoff; the server sees each attempt.
+not_vrpn() {
+  local name=$1 mode=$2 seconds=$3 reason=$4
+  port=$(free_port)
+  label=127.0.0.1:$port
+  sed "s/127.0.0.1:[0-9]*/$label/; /Spin\|Robot9/,+1d" "$work/mocap.yaml" >"$work/$name.yaml"
+  fake_server "$mode" "$port" "$work/$name-server.log"
+  bridge "$work/$name.yaml" "$seconds" "$work/$name.log"
+  stop "${pids[-1]}"
+  check "$name: at warning, naming the server" "$work/$name.log" \
+    "[warning] cannot reach tracker server $label: $reason; retrying with backoff (up to 1 s)"
+  check "$name: retried with the backoff (debug while the reason repeats)" "$work/$name.log" \
+    "[debug] tracker server $label: $reason; next attempt in 200 ms" \
+    "$reason; next attempt in 400 ms" "$reason; next attempt in 800 ms"
+  check "$name: the server saw the retries" "$work/$name-server.log" "accepted client 3"
+}
+echo "case c: an HTTP-like server"
 since=$failures
-fake_server reply "$port" "$work/c-server.log"
-bridge "$work/other.yaml" 4 "$work/c.log"
-check "c: bad magic, at warning, with what it sent" "$work/c.log" \
-  "[warning] cannot reach tracker server $label: not a VRPN server (bad magic): it sent \"HTTP/1.1 400 Bad Request\"; retrying with backoff (up to 1 s)"
-check "c: retried (debug while the reason repeats)" "$work/c.log" \
-  "[debug] tracker server $label: not a VRPN server (bad magic): it sent \"HTTP/1.1 400 Bad Request\"; next attempt in 200 ms" \
-  "next attempt in 400 ms" "next attempt in 800 ms"
-check "c: the server saw the retries" "$work/c-server.log" "accepted client 3"
+not_vrpn c reply 4 'not a VRPN server (bad magic): it sent "HTTP/1.1 400 Bad Request"'
 show_if_failed "$since" "$work/c.log" "$work/c-server.log"
-stop "${pids[-1]}"
 
-# --- d: a TCP server that never answers ------------------------------------------------------
-port=$(free_port)
-label=127.0.0.1:$port
-sed "s/127.0.0.1:[0-9]*/$label/" "$work/other.yaml" >"$work/silent.yaml"
-echo "case d: a silent TCP server on $label (handshake_timeout 0.5 s)"
+echo "case d: a silent TCP server (handshake_timeout 0.5 s)"
 since=$failures
-fake_server silent "$port" "$work/d-server.log"
-bridge "$work/silent.yaml" 5 "$work/d.log"
 reason="no answer to the VRPN handshake within 0.5 s (a TCP server that is not VRPN, e.g. HTTP, or one that hangs)"
-check "d: handshake timeout, at warning" "$work/d.log" \
-  "[warning] cannot reach tracker server $label: $reason; retrying with backoff (up to 1 s)"
-check "d: retried with the backoff" "$work/d.log" \
-  "[debug] tracker server $label: $reason; next attempt in 200 ms" \
-  "$reason; next attempt in 400 ms" "$reason; next attempt in 800 ms"
+not_vrpn d silent 5 "$reason"
 absent "d: no connect-level failure (the TCP connect completes)" "$work/d.log" \
   "the TCP connect itself did not complete"
-check "d: the server saw the retries" "$work/d-server.log" "accepted client 3"
 # Each attempt ends handshake_timeout after the server accepted it (both clocks: this host's).
 if python3 - "$work/d-server.log" "$work/d.log" "$reason" <<'EOF'; then pass "d: each attempt ends 0.5 s after its accept"; else fail "d: each attempt ends 0.5 s after its accept"; fi
 import datetime, sys
@@ -308,7 +303,6 @@ print("    accept -> timeout: " + ", ".join(f"{g:.3f} s" for g in gaps))
 sys.exit(0 if len(gaps) >= 3 and all(0.45 <= g < 0.75 for g in gaps) else 1)
 EOF
 show_if_failed "$since" "$work/d.log" "$work/d-server.log"
-stop "${pids[-1]}"
 
 echo "vrpn commit $commit: $failures check(s) failed"
 ((failures == 0))
