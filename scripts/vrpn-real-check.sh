@@ -8,7 +8,8 @@
 #     vrpn_Tracker_Spin trackers (about +z and -z at 0.25 Hz): poses on swarm/pose as the
 #     config maps them, read back by swarm-recorder (log.csv); then the server is stopped (went
 #     away, bodies stale, refused);
-#  b. in the same config a tracker name the server does not have: a warning naming it;
+#  b. in the same config a tracker name the server does not have, and a sensor number its
+#     tracker does not have: a warning naming each;
 #  c. a TCP server that answers with an HTTP error: "not a VRPN server (bad magic)", a warning;
 #  d. a TCP server that accepts and never answers: the attempt ends after handshake_timeout, a
 #     warning, and it is retried with the backoff.
@@ -161,11 +162,12 @@ vrpn_Tracker_NULL	Tracker0	2	100.0
 vrpn_Tracker_Spin	Spin0	1	100.0	0.0 0.0 1.0	0.25
 vrpn_Tracker_Spin	Spin1	1	100.0	0.0 0.0 -1.0	0.25
 EOF
-# Sensor 0 of Tracker0 is left out on purpose: its reports must be dropped, not published.
+# Sensor 0 of Tracker0 is left out on purpose (its reports must be dropped, not published),
+# sensor 5 is one the NULL tracker does not have.
 cat >"$work/mocap.yaml" <<EOF
 trackers:
   - address: "Tracker0@$label"
-    bodies: [{sensor: 1, robot: 2}]
+    bodies: [{sensor: 1, robot: 2}, {sensor: 5, robot: 7}]
   - address: "Spin0@$label"
     bodies: [{sensor: 0, robot: 3}]
   - address: "Spin1@$label"
@@ -191,9 +193,10 @@ robots:  # the log keeps these starts until a robot has a valid pose
   - {id: 2, start: [10.0, 10.0, 0.0], goal: [10.0, 10.0]}
   - {id: 3, start: [10.5, 10.0, 0.0], goal: [10.5, 10.0]}
   - {id: 4, start: [11.0, 10.0, 0.0], goal: [11.0, 10.0]}
-  - {id: 9, start: [11.5, 10.0, 0.0], goal: [11.5, 10.0]}
+  - {id: 7, start: [11.5, 10.0, 0.0], goal: [11.5, 10.0]}
+  - {id: 9, start: [12.0, 10.0, 0.0], goal: [12.0, 10.0]}
 EOF
-echo "case a/b: vrpn_server on $label (Tracker0 NULL, Spin0 +z, Spin1 -z), config asks for Robot9 too"
+echo "case a/b: vrpn_server on $label (Tracker0 NULL, Spin0 +z, Spin1 -z), config asks for Robot9 and sensor 5 too"
 since=$failures
 start_vrpn "$port" "$work/vrpn-server.log"
 timeout -k 5 60 "$bin/swarm-recorder" --out "$work/rec" --domain "$domain" >"$work/recorder.log" 2>&1 &
@@ -214,14 +217,17 @@ echo "  bridge log: $(wc -l <"$log") lines; server: $(grep -c . "$work/vrpn-serv
 check "a: connected to the real server (its cookie)" "$log" "[info] connected to tracker server $label (vrpn: ver. "
 check "a: robots 2, 3, 4 tracked" "$log" "[info] robot 2: tracked (valid)" \
   "[info] robot 3: tracked (valid)" "[info] robot 4: tracked (valid)"
+absent "a: robot 7 never tracked" "$log" "robot 7: tracked"
 absent "a: robot 9 never tracked" "$log" "robot 9: tracked"
 check "a: the unconfigured sensor 0 of Tracker0 is dropped and named" "$log" \
   "[warning] $label: dropped a report: unknown sensor 0 of tracker 'Tracker0' (counted, not published)"
 check "b: the tracker the server lacks, at warning, naming tracker and robot" "$log" \
   "[warning] tracker server $label: tracker 'Robot9' has sent no report 1 s after connecting: robot 9 (sensor 0) never reports; the server has no tracker of that name or it sees none of its bodies (trackers reporting here: Spin0, Spin1, Tracker0)"
 absent "b: not mistaken for a wrong sensor number" "$log" "sensor 0 (robot 9) has sent no report"
+check "a: a sensor the tracker does not have, at warning" "$log" \
+  "[warning] tracker 'Tracker0' on $label: sensor 5 (robot 7) has sent no report 1 s after connecting (the tracker reports sensors: 0, 1); the body is not tracked or its sensor number is wrong"
 check "a: the server stopped: went away, bodies stale" "$log" \
-  "[warning] tracker server $label went away: connection closed by the server; its 4 bodies are marked stale; reconnecting"
+  "[warning] tracker server $label went away: connection closed by the server; its 5 bodies are marked stale; reconnecting"
 check "a: then refused, retried" "$log" \
   "[warning] cannot reach tracker server $label: Connection refused; retrying with backoff (up to 1 s)"
 if [[ -f $work/rec/log.csv ]]; then
@@ -232,7 +238,7 @@ if [[ -f $work/rec/log.csv ]]; then
   if python3 - "$work/rec/log.csv" <<'EOF'; then pass "a: poses on swarm/pose (recorder log.csv)"; else fail "a: poses on swarm/pose (recorder log.csv)"; fi
 import csv, math, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-start = {2: "10", 3: "10.5", 4: "11", 9: "11.5"}  # x in the scenario
+start = {2: "10", 3: "10.5", 4: "11", 7: "11.5", 9: "12"}  # x in the scenario
 live = [r for r in rows if all(r[f"x_{k}"] != start[k] for k in (2, 3, 4))]  # 2, 3, 4 tracked
 print(f"    {len(rows)} frames, {len(live)} with robots 2, 3 and 4 tracked (expected >= 100)")
 ok = len(live) >= 100
@@ -254,8 +260,8 @@ for k, sign in ((3, 1), (4, -1)):
 sums = [abs(wrap(float(r["theta_3"]) + float(r["theta_4"]) - 0.25)) for r in live]
 print(f"    |theta_3 + theta_4 - 0.25| <= {max(sums, default=1):.4f} rad (expected < 0.05)")
 ok = ok and exact and max(sums, default=1) < 0.05
-nine = all((r["x_9"], r["y_9"]) == (start[9], "10") for r in rows)
-print(f"    robot 9 keeps its scenario start (never valid): {nine}")
+nine = all((r[f"x_{k}"], r[f"y_{k}"]) == (start[k], "10") for r in rows for k in (7, 9))
+print(f"    robots 7 and 9 keep their scenario starts (never valid): {nine}")
 sys.exit(0 if ok and nine else 1)
 EOF
 else
