@@ -66,7 +66,8 @@ swarm_add_gtest(mocap_vrpn_connection_test
   LABELS quick)
 
 # The bridge against the real vrpn_server (scripts/vrpn-real-check.sh builds it from the tree
-# SWARM_VRPN_SOURCE names); skipped (77) without it, as always in CI, which cannot download vrpn.
+# SWARM_VRPN_SOURCE names; DDS domain 228, its own discovery tag); skipped (77) without it, as
+# always in CI, which cannot download vrpn.
 add_test(NAME mocap_vrpn_real_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vrpn_real_check_test.sh)
 set_tests_properties(mocap_vrpn_real_check PROPERTIES
   SKIP_RETURN_CODE 77 LABELS integration TIMEOUT 900
