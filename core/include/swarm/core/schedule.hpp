@@ -1,6 +1,6 @@
 #pragma once
 /// @file Goals and gains that change while a run goes (Scenario::schedule; Add() takes a live
-/// update, whose topic and `swarm set` sender are not built yet). An update takes effect at the
+/// update of `swarm set`, runtime/live_update.hpp). An update takes effect at the
 /// start of its tick: every process that computes tick k (the in-process runner, the coordinator,
 /// each agent, the recorder) advances its LiveScenario to k before it computes, so all of them
 /// switch at the same tick and a lockstep run equals `swarm sim` bit for bit.
