@@ -26,25 +26,28 @@ security::Grants GrantsFor(const ProcessIdentity& id) {
       return {
           {Default({t::kPose, t::kScenario, t::kRunControl})},
           {Commands(t::kAllCommandPartitions), Default({t::kReady, t::kScenario, t::kRunControl})}};
-    case Role::kCoordinator:
-      return {{Default({t::kConnectivity, t::kReady})}, {Default({t::kPose}), latched}};
+    case Role::kCoordinator:  // and the live updates' arbiter (a standby follows them)
+      return {{Default({t::kConnectivity, t::kReady, t::kUpdate, t::kUpdateStatus})},
+              {Default({t::kPose, t::kUpdateRequest, t::kUpdate}), latched}};
     case Role::kAgent:
       return {{Commands(t::CommandPartition(id.robot_id)), Default({t::kReady})},
-              {Default({t::kPose, t::kConnectivity}), latched}};
+              {Default({t::kPose, t::kConnectivity, t::kUpdate}), latched}};
     case Role::kRecorder:
-      return {{Default({t::kReady})},
-              {Commands(t::kAllCommandPartitions),
-               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl, t::kReady})}};
+      return {
+          {Default({t::kReady})},
+          {Commands(t::kAllCommandPartitions), Default({t::kPose, t::kConnectivity, t::kScenario,
+                                                        t::kRunControl, t::kReady, t::kUpdate})}};
     case Role::kDriver:
       return {{}, {Commands(t::CommandPartition(id.robot_id)), Default({t::kPose}), latched}};
     case Role::kLauncher:
       return {{Default({t::kRunControl})}, {Default({t::kPose}), latched}};
-    case Role::kEstop:
-      return {{Default({t::kRunControl, kEstopTopic})}, {latched}};
+    case Role::kEstop:  // the operator's tools: swarm estop and swarm set
+      return {{Default({t::kRunControl, kEstopTopic, t::kUpdateRequest})},
+              {latched, Default({t::kUpdateStatus})}};
     case Role::kViewer:
       return {{},
               {Commands(t::kAllCommandPartitions),
-               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl})}};
+               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl, t::kUpdate})}};
   }
   return {};
 }

@@ -49,13 +49,17 @@ TEST(AccessPolicy, EachTopicHasExactlyItsRolesPublishers) {
   EXPECT_EQ(pubs[t::kRunControl],
             (std::map<std::string, Set>{{"*", {"simworld", "mocap", "launcher", "estop"}}}));
   EXPECT_EQ(pubs[kEstopTopic], (std::map<std::string, Set>{{"*", {"estop"}}}));
+  // Live updates: the operator asks, the coordinator decides.
+  EXPECT_EQ(pubs[t::kUpdateRequest], (std::map<std::string, Set>{{"*", {"estop"}}}));
+  EXPECT_EQ(pubs[t::kUpdate], (std::map<std::string, Set>{{"*", {"coordinator"}}}));
+  EXPECT_EQ(pubs[t::kUpdateStatus], (std::map<std::string, Set>{{"*", {"coordinator"}}}));
   // swarm/command: one partition per controlled robot, one publisher each, never "*".
   std::map<std::string, Set> commands;
   for (const RobotSpec& r : s.robots) {
     if (!r.script) commands[t::CommandPartition(r.id)] = {"agent-" + std::to_string(r.id)};
   }
   EXPECT_EQ(pubs[t::kCommand], commands);
-  EXPECT_EQ(pubs.size(), 7u) << "a topic nobody expected is granted";
+  EXPECT_EQ(pubs.size(), 10u) << "a topic nobody expected is granted";
 }
 
 TEST(AccessPolicy, DriversRecorderAndViewPublishNoControlTopic) {
