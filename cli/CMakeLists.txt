@@ -12,6 +12,7 @@ add_executable(swarm
   src/scenario_command.cpp
   src/estop_command.cpp
   src/set_command.cpp
+  src/process_tag.cpp
   src/keys_command.cpp
 )
 target_link_libraries(swarm PRIVATE swarm::runtime swarm::sim swarm::scenario swarm::launch swarm::deploy swarm::driver swarm::mocap swarm::runlog_run

@@ -4,10 +4,14 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 #include "swarm/runtime/exit_codes.hpp"
 
 namespace swarm::cli {
+
+/// "COMMAND pid N on HOST": who issued a stop or an update, in other processes' logs.
+std::string ProcessTag(const std::string& command);
 
 /// Exit status of a finished command.
 using CommandMain = std::function<int()>;

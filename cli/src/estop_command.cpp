@@ -1,7 +1,5 @@
 // `swarm estop`: engages or releases the emergency stop of a domain (swarm/estop, idl/TOPICS.md
 // "Emergency stop"), waits (bounded) until the processes there have it, and says how many.
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -52,12 +50,6 @@ dds_instance_handle_t HandleOf(dds_entity_t entity) {
   dds_instance_handle_t h = 0;
   dds::Check(dds_get_instance_handle(entity, &h), "dds_get_instance_handle");
   return h;
-}
-
-std::string Issuer() {
-  char host[256] = {};
-  ::gethostname(host, sizeof host - 1);
-  return "swarm estop pid " + std::to_string(::getpid()) + " on " + host;
 }
 
 /// Polls `latch` every millisecond until `done()` or `deadline`; calls `every` each 100 ms.
@@ -143,7 +135,8 @@ int RunEStop(const EStopOptions& o) {
       },
       deadline);
 
-  runtime::StopRequest request{o.release, ids, o.reason, Issuer(), runtime::WallClockNs()};
+  runtime::StopRequest request{o.release, ids, o.reason, ProcessTag("swarm estop"),
+                               runtime::WallClockNs()};
   const auto next = runtime::NextStop(latch.state(), request);
   if (const auto* error = std::get_if<std::string>(&next)) {
     std::fprintf(stderr, "swarm estop: --release --robots %s: %s (current: %s)\n", o.robots.c_str(),

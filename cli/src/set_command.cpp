@@ -1,7 +1,5 @@
 // `swarm set`: new goals or gains for a running swarm (runtime/live_update.hpp). Publishes an
 // UpdateRequest, waits (bounded) for the coordinator's verdict and reports it.
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -85,10 +83,7 @@ bool GainsText(const SetOptions& o, std::string& text, std::string& source, std:
 }
 
 std::string RequestId() {
-  char host[256] = {};
-  ::gethostname(host, sizeof host - 1);
-  return "swarm set pid " + std::to_string(::getpid()) + " on " + host + " at " +
-         std::to_string(runtime::WallClockNs());
+  return ProcessTag("swarm set") + " at " + std::to_string(runtime::WallClockNs());
 }
 
 int RunSet(const SetOptions& o, const std::string& text, const std::string& source) {
