@@ -11,7 +11,6 @@
 
 #include "check.hpp"
 #include "swarm/deploy/deployment.hpp"
-#include "yaml_guard.hpp"
 
 namespace swarm::fuzz {
 
@@ -39,7 +38,6 @@ inline const std::filesystem::path& DeployDir() {
 /// scenario).
 template <class Check>
 void LoadDeployment(const std::string& yaml, const std::string& file_name, Check&& check) {
-  if (LoadAllWouldLoop(yaml)) return;
   const std::filesystem::path file = DeployDir() / file_name;
   std::ofstream(file, std::ios::binary | std::ios::trunc) << yaml;
   try {

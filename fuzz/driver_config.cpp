@@ -10,12 +10,10 @@
 #include "swarm/dds/ros2.hpp"
 #include "swarm/driver/config.hpp"
 #include "swarm/driver/serial.hpp"
-#include "yaml_guard.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace drv = swarm::driver;
   const std::string yaml(reinterpret_cast<const char*>(data), size);
-  if (swarm::fuzz::LoadAllWouldLoop(yaml)) return 0;  // yaml_guard.hpp
   try {
     const drv::DriverConfig c = drv::LoadDriverConfigText(yaml, "d.yaml");
     FUZZ_CHECK(c.command_timeout_s >= drv::kMinTimeoutS &&

@@ -9,12 +9,10 @@
 #include "check.hpp"
 #include "swarm/dds/ros2.hpp"
 #include "swarm/mocap/config.hpp"
-#include "yaml_guard.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   namespace mocap = swarm::mocap;
   const std::string yaml(reinterpret_cast<const char*>(data), size);
-  if (swarm::fuzz::LoadAllWouldLoop(yaml)) return 0;  // yaml_guard.hpp
   try {
     const mocap::BridgeConfig c = mocap::LoadBridgeConfigText(yaml, "m.yaml");
     const std::vector<int> ids = c.RobotIds();

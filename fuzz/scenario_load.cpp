@@ -10,11 +10,9 @@
 #include "check.hpp"
 #include "swarm/core/controller.hpp"
 #include "swarm/scenario/load.hpp"
-#include "yaml_guard.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string yaml(reinterpret_cast<const char*>(data), size);
-  if (swarm::fuzz::LoadAllWouldLoop(yaml)) return 0;  // yaml_guard.hpp
   swarm::Scenario s;
   try {
     s = swarm::LoadScenarioText(yaml, "s.yaml");

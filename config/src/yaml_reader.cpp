@@ -1,5 +1,7 @@
 #include "swarm/config/yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -15,6 +17,37 @@
 
 namespace swarm::config {
 namespace {
+
+/// How many YAML documents `text` holds, counting no further than `limit`. yaml-cpp 0.7
+/// (Debian 12) has YAML::LoadAll loop forever on a stream such as "," (an endless run of null
+/// documents; yaml-cpp issue #1040, fixed upstream by pull request #1319), so the documents
+/// are counted with an event pass that stops at `limit` before LoadAll runs. A syntax error is
+/// left to LoadAll, which reports it with its place.
+int DocumentsUpTo(const std::string& text, int limit) {
+  struct Ignore : YAML::EventHandler {
+    void OnDocumentStart(const YAML::Mark&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                         YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                    YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } ignore;
+  std::stringstream in(text);
+  YAML::Parser parser(in);
+  int documents = 0;
+  try {
+    while (documents < limit && parser.HandleNextDocument(ignore)) ++documents;
+  } catch (const YAML::Exception&) {
+    return 0;
+  }
+  return documents;
+}
 
 std::string ComposeWhat(const std::string& file, const std::string& field, const std::string& value,
                         const std::string& problem, int line, int column) {
@@ -216,6 +249,11 @@ YAML::Node Reader::LoadText(const std::string& text, const std::string& source_n
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(text[bad]));
     throw ConfigError(source_name, "", byte, "is not valid UTF-8", line,
                       static_cast<int>(bad - begin) + 1);
+  }
+  if (DocumentsUpTo(text, 3) == 3) {
+    throw ConfigError(source_name, "", "",
+                      "must hold exactly one YAML document, found more than 2 (a stray ',' "
+                      "alone on a line reads as endless empty documents)");
   }
   std::vector<YAML::Node> documents;
   try {

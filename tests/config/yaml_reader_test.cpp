@@ -86,6 +86,11 @@ TEST(ConfigReader, DocumentShape) {
             "f.yaml: is empty (expected a YAML mapping of fields)");
   EXPECT_EQ(std::string(LoadError("a: 1\n---\na: 2\n").what()),
             "f.yaml: must hold exactly one YAML document, found 2");
+  // yaml-cpp 0.7's LoadAll never ends on these (issue #1040): refused, not hung.
+  for (const std::string endless : {",", ",\n,\n", "# x\n,"}) {
+    EXPECT_NE(std::string(LoadError(endless).what()).find("found more than 2"), std::string::npos)
+        << endless;
+  }
   EXPECT_EQ(std::string(LoadError("- 1\n- 2\n").what()),
             "f.yaml:1:1: the file must be a YAML mapping of fields: `[1, 2]`");
   const ConfigError syntax = LoadError("a: [1\n");

@@ -98,6 +98,7 @@ TEST(LiveUpdate, BadUpdatesAreRefusedWithTheReasonAndThePlace) {
            Case{"gains: {kf: -1}", 10, "gains.kf"},
            Case{"speed: 3", 10, "speed"},
            Case{"goals: [", 10, "YAML syntax error"},
+           Case{",", 10, "found more than 2"},  // yaml-cpp's LoadAll alone would never return
            Case{"gains: {kf: 2}", 1001, "the run ends at tick 1000; tick 1001 is too late"},
        }) {
     const UpdateDecision d = Decide(live, c.yaml, c.tick);
