@@ -42,8 +42,10 @@
 #include "interrupt.hpp"
 #include "swarm/launch/group.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/security_config.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/scenario/load.hpp"
+#include "swarm/security/keystore.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -68,6 +70,7 @@ struct RunOptions {
   double speed = 1.0;
   bool view = false;
   int view_port = 8765;
+  std::string keys_dir;  // a secured domain: the keystore of `swarm keys`
 };
 
 // The runtime's programs sit beside this one (build/bin or the install prefix's bin).
@@ -119,6 +122,12 @@ std::vector<Launch> Plan(const Scenario& s, const RunOptions& o, const fs::path&
     }
     argv.insert(argv.end(), {"--scenario", o.scenario, "--wait-ready"});
     plan.push_back({"mocap", with(std::move(argv))});
+  }
+  // Secured: each process joins with its own identity, named as it is launched (the names
+  // `swarm keys issue` gives: runtime/access_policy.hpp ScenarioIdentities).
+  if (!o.keys_dir.empty()) {
+    for (Launch& l : plan)
+      l.argv.insert(l.argv.end(), {"--keys", o.keys_dir, "--identity", l.name});
   }
   return plan;
 }
@@ -217,7 +226,11 @@ int RunDistributed(const RunOptions& o) {
   std::optional<dds::Reader<swarm_msg_PoseFrame>> first_frame;
   std::optional<std::chrono::steady_clock::time_point> first_frame_at;
   if (o.world == "mocap") {
-    watch_bus.emplace(o.domain, "swarm run (session timer)");
+    watch_bus.emplace(
+        o.domain, "swarm run (session timer)",
+        o.keys_dir.empty()
+            ? dds::Qos()
+            : runtime::WithSecurity({}, security::Keystore(o.keys_dir).files("launcher")));
     first_frame.emplace(watch_bus->pose(), runtime::topics::PoseQos(1));
   }
   bool world_rejected = false;  // the world exited 2: bad input
@@ -302,6 +315,10 @@ CommandMain AddRunCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out_dir, "Output directory (created)")->required();
   cmd->add_flag("--lockstep", opt->lockstep,
                 "Deterministic lockstep (the world waits for every command of a tick)");
+  cmd->add_option("--keys", opt->keys_dir,
+                  "Secured domain: the keystore DIR of `swarm keys init` / `swarm keys issue "
+                  "--scenario` (each process joins with its own identity in DIR/identities)")
+      ->check(CLI::ExistingDirectory);
   cmd->add_option("--domain", opt->domain, "DDS domain id (give parallel runs different ids)")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();

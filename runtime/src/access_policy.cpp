@@ -21,29 +21,35 @@ std::string Subject(const ProcessIdentity& identity, const std::string& organiza
 
 security::Grants GrantsFor(const ProcessIdentity& id) {
   const TopicGrant latched = Default({t::kScenario, t::kRunControl});
+  // The emergency stop is latched by its holders re-publishing it (estop.hpp): each of them
+  // publishes and reads it, so any holder could also release it: the price of a stop that
+  // outlives its issuer.
+  const TopicGrant stop = Default({kEstopTopic});
   switch (id.role) {
     case Role::kWorld:
-      return {
-          {Default({t::kPose, t::kScenario, t::kRunControl})},
-          {Commands(t::kAllCommandPartitions), Default({t::kReady, t::kScenario, t::kRunControl})}};
+      return {{Default({t::kPose, t::kScenario, t::kRunControl}), stop},
+              {Commands(t::kAllCommandPartitions),
+               Default({t::kReady, t::kScenario, t::kRunControl}), stop}};
     case Role::kCoordinator:  // and the live updates' arbiter (a standby follows them)
       return {{Default({t::kConnectivity, t::kReady, t::kUpdate, t::kUpdateStatus})},
               {Default({t::kPose, t::kUpdateRequest, t::kUpdate}), latched}};
     case Role::kAgent:
-      return {{Commands(t::CommandPartition(id.robot_id)), Default({t::kReady})},
-              {Default({t::kPose, t::kConnectivity, t::kUpdate}), latched}};
+      return {{Commands(t::CommandPartition(id.robot_id)), Default({t::kReady}), stop},
+              {Default({t::kPose, t::kConnectivity, t::kUpdate}), latched, stop}};
     case Role::kRecorder:
-      return {
-          {Default({t::kReady})},
-          {Commands(t::kAllCommandPartitions), Default({t::kPose, t::kConnectivity, t::kScenario,
-                                                        t::kRunControl, t::kReady, t::kUpdate})}};
+      return {{Default({t::kReady}), stop},
+              {Commands(t::kAllCommandPartitions),
+               Default({t::kPose, t::kConnectivity, t::kScenario, t::kRunControl, t::kReady,
+                        t::kUpdate}),
+               stop}};
     case Role::kDriver:
-      return {{}, {Commands(t::CommandPartition(id.robot_id)), Default({t::kPose}), latched}};
+      return {{stop},
+              {Commands(t::CommandPartition(id.robot_id)), Default({t::kPose}), latched, stop}};
     case Role::kLauncher:
       return {{Default({t::kRunControl})}, {Default({t::kPose}), latched}};
     case Role::kEstop:  // the operator's tools: swarm estop and swarm set
-      return {{Default({t::kRunControl, kEstopTopic, t::kUpdateRequest})},
-              {latched, Default({t::kUpdateStatus})}};
+      return {{Default({t::kRunControl, t::kUpdateRequest}), stop},
+              {latched, Default({t::kUpdateStatus}), stop}};
     case Role::kViewer:
       return {{},
               {Commands(t::kAllCommandPartitions),

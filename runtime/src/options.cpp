@@ -28,6 +28,14 @@ void AddCommonOptions(CLI::App& app, CommonOptions& o, ScenarioNeed need) {
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn or error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
+  auto* keys = app.add_option("--keys", o.keys_dir,
+                              "Join a secured domain (DDS Security) with the keystore DIR of "
+                              "`swarm keys` (needs --identity)");
+  auto* identity = app.add_option("--identity", o.identity,
+                                  "This process's identity in the keystore (e.g. coordinator, "
+                                  "agent-3): DIR/identities/NAME");
+  keys->needs(identity);
+  identity->needs(keys);
 }
 
 void InitLogging(const std::string& process_name, const std::string& level) {

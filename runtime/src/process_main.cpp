@@ -3,17 +3,41 @@
 #include <malloc.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <exception>
 
 #include "swarm/config/error.hpp"
 #include "swarm/runtime/exit_codes.hpp"
 #include "swarm/runtime/peer_watch.hpp"
+#include "swarm/runtime/security_config.hpp"
+#include "swarm/security/check.hpp"
+#include "swarm/security/keystore.hpp"
 
 namespace swarm::runtime {
 
 namespace {
 /// Blocks of this size or more are mmapped (and unmapped when freed), see ProcessMain.
 constexpr int kMmapThresholdBytes = 256 * 1024;
+
+/// The participant QoS of a process with --keys (its files checked first: a bad one throws
+/// security::SecurityError naming it), and the first log line: whether the domain is secured.
+dds::Qos SecurityQos(const CommonOptions& common) {
+  if (common.keys_dir.empty()) {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    if (uri != nullptr && std::strstr(uri, "Security") != nullptr) {
+      spdlog::info("domain {}: secured by the configuration in CYCLONEDDS_URI", common.domain);
+    } else {
+      spdlog::info("domain {}: not secured (no --keys): any participant can join", common.domain);
+    }
+    return {};
+  }
+  const security::SecurityFiles files = security::Keystore(common.keys_dir).files(common.identity);
+  const security::CheckedIdentity checked = security::CheckSecurityFiles(files);
+  spdlog::info("domain {}: secured as {} (topic data {}), keystore {}", common.domain,
+               checked.subject, checked.data_protection, common.keys_dir);
+  return WithSecurity({}, files);
+}
 }  // namespace
 
 int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
@@ -36,7 +60,7 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
     std::optional<LoadedScenario> loaded;
     if (!common.scenario_file.empty()) loaded = LoadScenarioDoc(common.scenario_file);
     if (spec.prepare) spec.prepare(loaded);
-    Bus bus(common.domain, PeerIdentity(spec.name, argc, argv));
+    Bus bus(common.domain, PeerIdentity(spec.name, argc, argv), SecurityQos(common));
     const PeerWatch peers(bus.participant());
     StopSignals stop(bus.participant());
     if (!loaded && spec.scenario == ScenarioNeed::kFileOrTopic) {
@@ -54,6 +78,9 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
     return rc;
   } catch (const config::ConfigError& e) {
     spdlog::error("{}", e.what());
+    return kExitBadInput;
+  } catch (const security::SecurityError& e) {
+    spdlog::error("cannot join the secured domain: {}", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

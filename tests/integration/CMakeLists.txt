@@ -43,3 +43,11 @@ swarm_add_gtest(integration_live_update_test
   LIBS swarm::scenario swarm::launch swarm::runlog_run nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)
+
+# A secured lockstep run (swarm run --keys) equals swarm sim while an unsecured participant gets
+# nothing in or out; processes refuse bad keystores. DDS domain 86.
+swarm_add_gtest(integration_secure_test
+  SOURCES secure_test.cpp
+  LIBS swarm::runtime swarm::launch nlohmann_json::nlohmann_json
+  LABELS integration
+  TIMEOUT 300)

@@ -48,7 +48,13 @@ TEST(AccessPolicy, EachTopicHasExactlyItsRolesPublishers) {
   EXPECT_EQ(pubs[t::kScenario], (std::map<std::string, Set>{{"*", {"simworld", "mocap"}}}));
   EXPECT_EQ(pubs[t::kRunControl],
             (std::map<std::string, Set>{{"*", {"simworld", "mocap", "launcher", "estop"}}}));
-  EXPECT_EQ(pubs[kEstopTopic], (std::map<std::string, Set>{{"*", {"estop"}}}));
+  // The stop's holders re-publish it (the latch); swarm estop issues it.
+  Set holders = {"estop", "simworld", "mocap", "recorder"};
+  for (const RobotSpec& r : s.robots) {
+    holders.insert("driver-" + std::to_string(r.id));
+    if (!r.script) holders.insert("agent-" + std::to_string(r.id));
+  }
+  EXPECT_EQ(pubs[kEstopTopic], (std::map<std::string, Set>{{"*", holders}}));
   // Live updates: the operator asks, the coordinator decides.
   EXPECT_EQ(pubs[t::kUpdateRequest], (std::map<std::string, Set>{{"*", {"estop"}}}));
   EXPECT_EQ(pubs[t::kUpdate], (std::map<std::string, Set>{{"*", {"coordinator"}}}));
@@ -67,7 +73,9 @@ TEST(AccessPolicy, DriversRecorderAndViewPublishNoControlTopic) {
     if (id.role != Role::kDriver && id.role != Role::kRecorder && id.role != Role::kViewer)
       continue;
     for (const security::TopicGrant& g : GrantsFor(id).publish) {
-      for (const std::string& topic : g.topics) EXPECT_EQ(topic, t::kReady) << id.name;
+      for (const std::string& topic : g.topics) {
+        EXPECT_TRUE(topic == t::kReady || topic == kEstopTopic) << id.name << ": " << topic;
+      }
     }
   }
 }

@@ -13,6 +13,10 @@ struct CommonOptions {
   double scenario_wait_s = 10.0;  ///< How long to wait for it.
   bool lockstep = false;          ///< Deterministic lockstep instead of wall-clock ticks.
   std::string log_level = "info";
+  /// A secured domain (DDS Security): the keystore of `swarm keys` and this process's identity
+  /// in it (identities/NAME). Both empty: not secured, unless CYCLONEDDS_URI configures it.
+  std::string keys_dir;
+  std::string identity;
 };
 
 /// How a process gets its scenario (ProcessSpec::scenario).
@@ -23,7 +27,7 @@ enum class ScenarioNeed {
 };
 
 /// Adds --domain, --scenario (required for kFile), --scenario-wait (kFileOrTopic only),
-/// --lockstep and --log-level.
+/// --lockstep, --log-level, --keys and --identity.
 void AddCommonOptions(CLI::App& app, CommonOptions& options,
                       ScenarioNeed need = ScenarioNeed::kFileOrTopic);
 

@@ -1,0 +1,139 @@
+// A secured domain (DDS Security, issue 11): `swarm run --keys` of experiment 2 in lockstep, every
+// process with its own identity from `swarm keys`, writes swarm sim's log.csv byte for byte, while
+// an unsecured participant on the same domain receives no pose frame and nothing it writes
+// (commands for robot 1, a connectivity sample of strength 1000 with beta = 0, run control
+// "finished") reaches the run. A process whose keystore lacks its identity, or holds another
+// identity's permissions, refuses to start naming the file. DDS domain 86.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "support/child.hpp"
+#include "support/files.hpp"
+#include "support/process.hpp"
+#include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/topics.hpp"
+
+namespace swarm {
+namespace {
+
+namespace fs = std::filesystem;
+namespace t = runtime::topics;
+using namespace std::chrono_literals;
+using testing::Program;
+
+constexpr int kDomain = 86;
+
+/// A keystore for experiment 2 in `dir`/keys.
+fs::path Keys(const fs::path& dir) {
+  const fs::path keys = dir / "keys";
+  const std::string scenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
+  const auto init = testing::RunCommand(Program("swarm") + " keys init " + keys.string());
+  EXPECT_EQ(init.exit_code, 0) << init.output;
+  const auto issue = testing::RunCommand(Program("swarm") + " keys issue " + keys.string() +
+                                         " --scenario " + scenario);
+  EXPECT_EQ(issue.exit_code, 0) << issue.output;
+  return keys;
+}
+
+fs::path TestDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("swarm_secure_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOut) {
+  const fs::path dir = TestDir("run");
+  const fs::path keys = Keys(dir);
+  const std::string scenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
+  const fs::path out = dir / "out";
+
+  // The outsider: a plain participant on the run's domain.
+  runtime::Bus outsider(kDomain, "outsider");
+  dds::Reader<swarm_msg_PoseFrame> poses(outsider.pose(), t::PoseQos(t::kTickWriterDepth));
+  dds::Writer<swarm_msg_Command> commands(outsider.command(), t::CommandWriterQos(1));
+  dds::Qos strong = t::ConnectivityQos(t::kTickWriterDepth);
+  strong.ownership_strength(1000);
+  dds::Writer<swarm_msg_Connectivity> connectivity(outsider.connectivity(), strong);
+  dds::Writer<swarm_msg_RunControl> run_control(outsider.run_control(), t::LatchedQos());
+
+  testing::Child run("swarm run",
+                     {Program("swarm"), "run", scenario, "--out", out.string(), "--lockstep",
+                      "--domain", std::to_string(kDomain), "--keys", keys.string()},
+                     dir / "run.log");
+  std::size_t frames_seen = 0;
+  std::uint64_t tick = 0;
+  while (testing::Running(run)) {
+    frames_seen += poses.take([](const swarm_msg_PoseFrame&, const dds_sample_info_t&) {});
+    swarm_msg_Command c{1, tick, 5.0, 5.0, 5.0, 5.0};
+    commands.write(c);
+    swarm_msg_Connectivity k{};
+    k.tick = tick;
+    k.connected = true;
+    k.beta = 0.0;
+    connectivity.write(k);
+    run_control.write(swarm_msg_RunControl{tick, 1});
+    ++tick;
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(testing::WaitExit(run, 10s), 0) << testing::ReadText(dir / "run.log");
+  EXPECT_GT(tick, 10u) << "the outsider wrote while the run went";
+  EXPECT_EQ(frames_seen, 0u) << "an unsecured participant received pose frames";
+
+  for (const char* process : {"simworld", "coordinator", "agent-1", "recorder"}) {
+    const std::string log = testing::ReadText(out / "processes" / (std::string(process) + ".log"));
+    EXPECT_NE(log.find("domain " + std::to_string(kDomain) + ": secured as CN=" + process +
+                       ",O=experiment2 (topic data ENCRYPT)"),
+              std::string::npos)
+        << process << ":\n"
+        << log.substr(0, 400);
+  }
+  const auto summary = nlohmann::json::parse(testing::ReadText(out / "summary.json"));
+  EXPECT_EQ(summary["ticks"], 4001) << "a forged 'finished' would have cut the run";
+  EXPECT_EQ(summary["collisions"], 0);
+  EXPECT_EQ(summary["disconnected_ticks"], 0);
+  const auto sim = testing::RunCommand(Program("swarm") + " sim " + scenario + " --out " +
+                                       (dir / "sim").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_TRUE(testing::ReadText(dir / "sim" / "log.csv") == testing::ReadText(out / "log.csv"))
+      << "the secured lockstep run's log.csv differs from swarm sim's: a forged sample got in";
+  fs::remove_all(dir);
+}
+
+TEST(SecureRun, AProcessWithoutItsFilesOrWithAnotherIdentitysPermissionsRefusesToStart) {
+  const fs::path dir = TestDir("refuse");
+  const fs::path keys = Keys(dir);
+  const std::string scenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
+  const auto coordinator = [&](const std::string& identity) {
+    return testing::RunCommand(Program("swarm-coordinator") + " --scenario " + scenario +
+                               " --domain " + std::to_string(kDomain) + " --keys " + keys.string() +
+                               " --identity " + identity);
+  };
+  const auto none = coordinator("agent-9");
+  EXPECT_EQ(none.exit_code, 2) << none.output;
+  EXPECT_NE(none.output.find("cannot join the secured domain: "), std::string::npos) << none.output;
+  EXPECT_NE(none.output.find((keys / "identities" / "agent-9").string()), std::string::npos)
+      << none.output;
+
+  // The coordinator's certificate with agent 1's (validly signed) permissions.
+  fs::copy_file(keys / "identities" / "agent-1" / "permissions.p7s",
+                keys / "identities" / "coordinator" / "permissions.p7s",
+                fs::copy_options::overwrite_existing);
+  const auto swapped = coordinator("coordinator");
+  EXPECT_EQ(swapped.exit_code, 2) << swapped.output;
+  EXPECT_NE(swapped.output.find("CN=agent-1"), std::string::npos) << swapped.output;
+
+  const auto half = testing::RunCommand(Program("swarm-coordinator") + " --scenario " + scenario +
+                                        " --keys " + keys.string());
+  EXPECT_EQ(half.exit_code, 2) << "--keys needs --identity: " << half.output;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace swarm
