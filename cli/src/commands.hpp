@@ -6,12 +6,22 @@
 #include <functional>
 #include <string>
 
+#include "swarm/dds/qos.hpp"
 #include "swarm/runtime/exit_codes.hpp"
 
 namespace swarm::cli {
 
 /// "COMMAND pid N on HOST": who issued a stop or an update, in other processes' logs.
 std::string ProcessTag(const std::string& command);
+
+/// Adds --keys DIR to an operator command (swarm estop, swarm set): it then joins a secured
+/// domain with the keystore's operator identity, "estop".
+void AddOperatorKeys(CLI::App& command, std::string& keys_dir);
+
+/// The participant QoS of an operator command: secured with the operator identity of
+/// `keys_dir` (its files checked: throws security::SecurityError naming a bad one), or plain
+/// when `keys_dir` is empty.
+dds::Qos OperatorQos(const std::string& keys_dir);
 
 /// Exit status of a finished command.
 using CommandMain = std::function<int()>;

@@ -31,6 +31,7 @@ struct EStopOptions {
   std::string robots;
   bool release = false;
   double timeout_s = 5.0;
+  std::string keys_dir;
 };
 
 /// The handles an entity's matched peers have, without `own` (this process's other endpoint).
@@ -86,7 +87,7 @@ int RunEStop(const EStopOptions& o) {
   }
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
-  runtime::Bus bus(o.domain, "swarm estop");
+  runtime::Bus bus(o.domain, "swarm estop", OperatorQos(o.keys_dir));
   runtime::StopLatch latch(bus, "");  // the command reports itself; no log lines
   const dds_entity_t writer = latch.writer().handle();
   const dds_entity_t reader = latch.reader().handle();
@@ -196,6 +197,7 @@ CommandMain AddEStopCommand(CLI::App& app) {
                   "stopped; with --release: release only these");
   cmd->add_flag("--release", opt->release,
                 "Release the stop (of every robot, or of --robots): commands pass again");
+  AddOperatorKeys(*cmd, opt->keys_dir);
   cmd->add_option("--timeout", opt->timeout_s,
                   "Seconds to wait for readers, then for their confirmation")
       ->check(CLI::PositiveNumber)

@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "swarm/scenario/load.hpp"
+#include "swarm/security/pki.hpp"
 
 int main(int argc, char** argv) {
   using namespace swarm::cli;
@@ -26,6 +27,9 @@ int main(int argc, char** argv) {
     }
   } catch (const swarm::ScenarioError& e) {
     std::fprintf(stderr, "swarm: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const swarm::security::SecurityError& e) {
+    std::fprintf(stderr, "swarm: cannot join the secured domain: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "swarm: %s\n", e.what());

@@ -22,7 +22,8 @@ void ProgressLine::Update(std::int64_t done, std::int64_t total) {
   last_ = now;
   shown_ = true;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double pct = total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
+  const double pct =
+      total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0;
   std::fprintf(stderr, "\r%s: %lld/%lld ticks (%5.1f%%), %.1f s", label_.c_str(),
                static_cast<long long>(done), static_cast<long long>(total), pct, elapsed);
   std::fflush(stderr);

@@ -26,6 +26,7 @@ struct SetOptions {
   int domain = 0;
   std::optional<std::int64_t> at_tick;
   double timeout_s = 5.0;
+  std::string keys_dir;
   // goals
   std::string goals_file;
   std::string formation;
@@ -87,7 +88,7 @@ std::string RequestId() {
 }
 
 int RunSet(const SetOptions& o, const std::string& text, const std::string& source) {
-  runtime::Bus bus(o.domain, "swarm set");
+  runtime::Bus bus(o.domain, "swarm set", OperatorQos(o.keys_dir));
   dds::Writer<swarm_msg_UpdateRequest> writer(bus.update_request(), t::LatchedQos());
   dds::Reader<swarm_msg_UpdateVerdict> verdicts(bus.update_status(), t::LatchedQos());
   const std::string id = RequestId();
@@ -145,6 +146,7 @@ CommandMain AddSetCommand(CLI::App& app) {
                   "First tick to compute with the update (default: as soon as the coordinator "
                   "can); a tick already near is moved later")
       ->check(CLI::NonNegativeNumber);
+  AddOperatorKeys(*cmd, opt->keys_dir);
   cmd->add_option("--timeout", opt->timeout_s, "Seconds to wait for the coordinator's verdict")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

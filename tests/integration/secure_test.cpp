@@ -2,7 +2,8 @@
 // process with its own identity from `swarm keys`, writes swarm sim's log.csv byte for byte, while
 // an unsecured participant on the same domain receives no pose frame and nothing it writes
 // (commands for robot 1, a connectivity sample of strength 1000 with beta = 0, run control
-// "finished") reaches the run. A process whose keystore lacks its identity, or holds another
+// "finished") reaches the run; the operator's `swarm set --keys` is accepted and an unsecured
+// one is answered by nobody. A process whose keystore lacks its identity, or holds another
 // identity's permissions, refuses to start naming the file. DDS domain 86.
 #include <gtest/gtest.h>
 
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "support/child.hpp"
 #include "support/files.hpp"
@@ -67,6 +69,15 @@ TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOu
                      {Program("swarm"), "run", scenario, "--out", out.string(), "--lockstep",
                       "--domain", std::to_string(kDomain), "--keys", keys.string()},
                      dir / "run.log");
+  // The operator's update, secured: accepted (kf as it is, so the log stays swarm sim's); the
+  // same request unsecured: nobody answers it.
+  const std::vector<std::string> set = {Program("swarm"),        "set",       "--domain",
+                                        std::to_string(kDomain), "--at-tick", "3000"};
+  std::vector<std::string> secured = set, plain = set;
+  secured.insert(secured.end(), {"--keys", keys.string(), "--timeout", "60", "gains", "kf=1.0"});
+  plain.insert(plain.end(), {"--timeout", "3", "gains", "kf=3.0"});
+  testing::Child set_secured("swarm set --keys", secured, dir / "set-secured.log");
+  testing::Child set_plain("swarm set", plain, dir / "set-plain.log");
   std::size_t frames_seen = 0;
   std::uint64_t tick = 0;
   while (testing::Running(run)) {
@@ -85,6 +96,8 @@ TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOu
   ASSERT_EQ(testing::WaitExit(run, 10s), 0) << testing::ReadText(dir / "run.log");
   EXPECT_GT(tick, 10u) << "the outsider wrote while the run went";
   EXPECT_EQ(frames_seen, 0u) << "an unsecured participant received pose frames";
+  EXPECT_EQ(testing::WaitExit(set_secured, 60s), 0) << testing::ReadText(dir / "set-secured.log");
+  EXPECT_EQ(testing::WaitExit(set_plain, 60s), 1) << testing::ReadText(dir / "set-plain.log");
 
   for (const char* process : {"simworld", "coordinator", "agent-1", "recorder"}) {
     const std::string log = testing::ReadText(out / "processes" / (std::string(process) + ".log"));
@@ -96,6 +109,8 @@ TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOu
   }
   const auto summary = nlohmann::json::parse(testing::ReadText(out / "summary.json"));
   EXPECT_EQ(summary["ticks"], 4001) << "a forged 'finished' would have cut the run";
+  ASSERT_EQ(summary["updates"].size(), 1u) << "the secured update only";
+  EXPECT_EQ(summary["updates"][0]["tick"], 3000);
   EXPECT_EQ(summary["collisions"], 0);
   EXPECT_EQ(summary["disconnected_ticks"], 0);
   const auto sim = testing::RunCommand(Program("swarm") + " sim " + scenario + " --out " +
@@ -128,6 +143,14 @@ TEST(SecureRun, AProcessWithoutItsFilesOrWithAnotherIdentitysPermissionsRefusesT
   const auto swapped = coordinator("coordinator");
   EXPECT_EQ(swapped.exit_code, 2) << swapped.output;
   EXPECT_NE(swapped.output.find("CN=agent-1"), std::string::npos) << swapped.output;
+
+  // The operator's commands check the operator identity the same way.
+  fs::remove_all(keys / "identities" / "estop");
+  const auto estop = testing::RunCommand(Program("swarm") + " estop --domain " +
+                                         std::to_string(kDomain) + " --keys " + keys.string());
+  EXPECT_EQ(estop.exit_code, 2) << estop.output;
+  EXPECT_NE(estop.output.find("swarm: cannot join the secured domain: "), std::string::npos)
+      << estop.output;
 
   const auto half = testing::RunCommand(Program("swarm-coordinator") + " --scenario " + scenario +
                                         " --keys " + keys.string());
