@@ -27,8 +27,8 @@ dds::Topic<T>& Lazy(std::optional<dds::Topic<T>>& slot, dds::Participant& partic
 Bus::Bus(dds_domainid_t domain, const std::string& identity, dds::Qos qos)
     : Bus(dds::Participant(domain, std::nullopt, Identity(identity, std::move(qos)))) {}
 
-Bus::Bus(std::shared_ptr<const dds::Domain> domain, const std::string& identity)
-    : Bus(dds::Participant(std::move(domain), Identity(identity))) {}
+Bus::Bus(std::shared_ptr<const dds::Domain> domain, const std::string& identity, dds::Qos qos)
+    : Bus(dds::Participant(std::move(domain), Identity(identity, std::move(qos)))) {}
 
 Bus::Bus(dds::Participant participant) : participant_(std::move(participant)) {}
 

@@ -2,9 +2,11 @@
 // process with its own identity from `swarm keys`, writes swarm sim's log.csv byte for byte, while
 // an unsecured participant on the same domain receives no pose frame and nothing it writes
 // (commands for robot 1, a connectivity sample of strength 1000 with beta = 0, run control
-// "finished") reaches the run; the operator's `swarm set --keys` is accepted and an unsecured
-// one is answered by nobody. A process whose keystore lacks its identity, or holds another
-// identity's permissions, refuses to start naming the file. DDS domain 86.
+// "finished") reaches the run; an agent for robot 1 started with agent 2's identity cannot
+// publish in robot 1's partition (a lie in the payload is CommandOrigin's: tests/runtime); the
+// operator's `swarm set --keys` is accepted and an unsecured one is answered by nobody. A process
+// whose keystore lacks its identity, or holds another identity's permissions, refuses to start
+// naming the file. DDS domain 86.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -77,6 +79,12 @@ TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOu
   secured.insert(secured.end(), {"--keys", keys.string(), "--timeout", "60", "gains", "kf=1.0"});
   plain.insert(plain.end(), {"--timeout", "3", "gains", "kf=3.0"});
   testing::Child set_secured("swarm set --keys", secured, dir / "set-secured.log");
+  // An insider: an agent for robot 1 with agent 2's identity. Its permissions do not let it
+  // publish where robot 1's commands travel, so it cannot even create its writer.
+  testing::Child insider("insider",
+                         {Program("swarm-agent"), "--id", "1", "--domain", std::to_string(kDomain),
+                          "--lockstep", "--keys", keys.string(), "--identity", "agent-2"},
+                         dir / "insider.log");
   testing::Child set_plain("swarm set", plain, dir / "set-plain.log");
   std::size_t frames_seen = 0;
   std::uint64_t tick = 0;
@@ -96,6 +104,10 @@ TEST(SecureRun, LockstepEqualsSwarmSimAndAnUnsecuredParticipantGetsNothingInOrOu
   ASSERT_EQ(testing::WaitExit(run, 10s), 0) << testing::ReadText(dir / "run.log");
   EXPECT_GT(tick, 10u) << "the outsider wrote while the run went";
   EXPECT_EQ(frames_seen, 0u) << "an unsecured participant received pose frames";
+  EXPECT_EQ(testing::WaitExit(insider, 60s), 1) << testing::ReadText(dir / "insider.log");
+  EXPECT_NE(testing::ReadText(dir / "insider.log").find("Not Allowed By Security"),
+            std::string::npos)
+      << testing::ReadText(dir / "insider.log");
   EXPECT_EQ(testing::WaitExit(set_secured, 60s), 0) << testing::ReadText(dir / "set-secured.log");
   EXPECT_EQ(testing::WaitExit(set_plain, 60s), 1) << testing::ReadText(dir / "set-plain.log");
 

@@ -24,7 +24,8 @@ class Bus {
   /// `qos` adds participant settings (e.g. DDS Security properties: security_config.hpp).
   explicit Bus(dds_domainid_t domain, const std::string& identity = {}, dds::Qos qos = {});
   /// Another participant in a domain this process already has (one Domain per id a process).
-  explicit Bus(std::shared_ptr<const dds::Domain> domain, const std::string& identity = {});
+  explicit Bus(std::shared_ptr<const dds::Domain> domain, const std::string& identity = {},
+               dds::Qos qos = {});
 
   dds::Participant& participant() { return participant_; }
   dds::Topic<swarm_msg_PoseFrame>& pose();
