@@ -3,33 +3,63 @@
 #   1. control-loop latency in real time, N = 4 and 32: PoseFrame(k) written by simworld ->
 #      simworld holds Command(K, k) of every robot (swarm-simworld --latency-out), p50/p99/max,
 #      beside a plain DDS round trip measured during the same run (swarm_bench_ddsping,
-#      100 Hz, own domain) and, right after it, ddsperf ping/pong (100 Hz, own domain);
+#      100 Hz, own domain) and, right after it, ddsperf ping/pong (100 Hz, own domain,
+#      listener and waitset);
 #   2. lockstep throughput (ticks/s), N = 4, 16, 64, processes launched directly, and
 #      `swarm run --lockstep` (with the recorder) at N = 4;
 #   3. resident memory of one agent (VmRSS, VmHWM from /proc/PID/status) during the real-time
-#      runs at N = 4 and 32.
+#      runs at N = 4 and 32;
+#   4. every latency row as a ratio to ddsperf of the same run (issue 15): p50 / ddsperf p50 and
+#      p99 / ddsperf p99, against the listener and the waitset pong. Real-time rows use the
+#      ddsperf measured right after that case; lockstep rows the one measured at the start.
 # Processes: simworld, coordinator, N agents; no recorder (except in `swarm run`). Every
 # process is started here, bounded in time, and stopped on exit (trap EXIT).
 #
-# Usage: bench/runtime_bench.sh [BUILD_DIR]      (default: build; programs in BUILD_DIR/bin)
+# Usage: bench/runtime_bench.sh [-h|--help] [BUILD_DIR]   (default: build; programs in BUILD_DIR/bin)
 # Environment: RT_SECONDS (real-time run length, default 20), DOMAIN_BASE (default 60; uses
 # DOMAIN_BASE .. DOMAIN_BASE+9), OUT (work directory, default a new /tmp/swarm-runtime-bench.*),
-# RT_SIZES (default "4 32"), LS_SIZES (default "4 16 64"; empty: skip that part).
+# RT_SIZES (default "4 32"), LS_SIZES (default "4 16 64"; empty: skip that part), SWARM_RUN
+# (default 1; 0 skips the `swarm run --lockstep` row), DDS_TAG (a Cyclone discovery tag, default
+# none: keeps the run apart from other DDS users of the host), CYCLONE_EXTRA (Cyclone XML, e.g.
+# '<CycloneDDS><Domain><Internal>...</Internal></Domain></CycloneDDS>', merged after the loopback
+# file for every process of the run and for ddsperf alike; recorded in results.txt).
 # Before each case it waits (up to QUIET_WAIT s, default 120) until other processes use < 15 %
-# CPU, and records that figure. Needs jq; ddsperf (cyclonedds-tools) is optional. All DDS traffic is pinned to loopback.
+# CPU, and records that figure. Needs jq; ddsperf (cyclonedds-tools) is optional (without it the
+# ratio columns are "-"). All DDS traffic is pinned to loopback.
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+if [[ ${1:-} == -h || ${1:-} == --help ]]; then
+  sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'
+  exit 0
+fi
+if [[ ${1:-} == -* ]]; then
+  echo "runtime_bench: unknown option $1 (usage: bench/runtime_bench.sh [-h|--help] [BUILD_DIR])" >&2
+  exit 2
+fi
 BUILD=${1:-$REPO/build}
 BIN=$BUILD/bin
 RT_SECONDS=${RT_SECONDS:-20}
 DOMAIN_BASE=${DOMAIN_BASE:-60}
 RT_SIZES=${RT_SIZES-"4 32"}
 LS_SIZES=${LS_SIZES-"4 16 64"}
+SWARM_RUN=${SWARM_RUN:-1}
 OUT=${OUT:-$(mktemp -d /tmp/swarm-runtime-bench.XXXXXX)}
 mkdir -p "$OUT"
-# Loopback only, for our processes and for ddsperf alike.
-export CYCLONEDDS_URI="file://$REPO/deploy/cyclonedds-loopback.xml"
+# Loopback only, for our processes and for ddsperf alike. Cyclone merges a comma-separated list
+# of files and XML fragments in order, so the extras refine the loopback file (and cannot unpin lo
+# unless they name an interface themselves).
+CYCLONEDDS_URI="file://$REPO/deploy/cyclonedds-loopback.xml"
+[[ -n ${DDS_TAG:-} ]] &&
+  CYCLONEDDS_URI+=",<CycloneDDS><Domain id=\"any\"><Discovery><Tag>$DDS_TAG</Tag></Discovery></Domain></CycloneDDS>"
+if [[ -n ${CYCLONE_EXTRA:-} ]]; then
+  if [[ $CYCLONE_EXTRA == *Interface* || $CYCLONE_EXTRA == *Peer* ]]; then
+    echo "runtime_bench: CYCLONE_EXTRA may not set interfaces or peers (the run stays on lo)" >&2
+    exit 2
+  fi
+  CYCLONEDDS_URI+=",$CYCLONE_EXTRA"
+fi
+export CYCLONEDDS_URI
 
 for p in swarm-simworld swarm-coordinator swarm-agent swarm swarm_bench_ddsping; do
   [[ -x $BIN/$p ]] || { echo "runtime_bench: $BIN/$p missing (build first)" >&2; exit 2; }
@@ -127,6 +157,14 @@ window_stats() {  # window_stats LATENCY_JSON SKIP_TICKS
        ($v | pct(0.5)), ($v | pct(0.9)), ($v | pct(0.99)), ($v | last)] | @tsv' "$1"
 }
 us() { awk -v x="$1" 'BEGIN { printf "%.0f", x / 1000 }'; }
+# ratio NS US: a latency in ns over a ddsperf figure in µs, as "12.3×" ("-" when either is missing).
+ratio() {
+  awk -v a="$1" -v b="$2" 'BEGIN { if (a ~ /^[0-9.]+$/ && b ~ /^[0-9.]+$/ && b > 0) printf "%.1f×", a / 1000 / b; else printf "-" }'
+}
+# ratio_cells P50_NS P99_NS L50 L99 W50 W99: the four ratio cells of one row (listener, waitset).
+ratio_cells() {
+  echo "$(ratio "$1" "$3") | $(ratio "$2" "$4") | $(ratio "$1" "$5") | $(ratio "$2" "$6")"
+}
 
 # RSS sampler: every 0.25 s, the newest VmRSS/VmHWM (kB) of each given pid into FILE.
 start_sampler() {  # start_sampler FILE name=pid...
@@ -182,10 +220,20 @@ ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: 
   echo "machine: $(lscpu | sed -n 's/^Model name:[[:space:]]*//p'), $(nproc) CPUs, $(uname -sr)"
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)   load at start: $(loadavg)"
   echo "work directory: $OUT"
+  echo "CYCLONEDDS_URI: $CYCLONEDDS_URI"
 } | tee "$OUT/results.txt"
+
+# The DDS floor at the start, before any of our processes run (the lockstep rows' baseline).
+mkdir -p "$OUT/floor"
+busy_s=$(wait_quiet)
+read -r sp50 sp99 < <(ddsperf_baseline $((DOMAIN_BASE + 9)) 8 "$OUT/floor/ddsperf.log" listener) || true
+read -r sw50 sw99 < <(ddsperf_baseline $((DOMAIN_BASE + 9)) 8 "$OUT/floor/ddsperf-waitset.log" waitset) || true
+echo "ddsperf at the start (others' CPU $busy_s %, load $(loadavg)): listener p50 / p99 $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs" |
+  tee -a "$OUT/results.txt"
 
 RT_ROWS=()
 RSS_ROWS=()
+RATIO_ROWS=()
 dom=$DOMAIN_BASE
 for n in $RT_SIZES; do
   dir=$OUT/rt_$n
@@ -229,6 +277,8 @@ for n in $RT_SIZES; do
   read -r pw50 pw99 < <(ddsperf_baseline $((dom + 2)) 8 "$dir/ddsperf-waitset.log" waitset) || true
   world_all=$(jq -r '"\(.count) ticks, p50 \(.p50/1000|floor) us, p99 \(.p99/1000|floor) us, max \(.max/1000|floor) us, first complete tick \(.first_complete_tick), missed \(.missed)"' "$dir/latency.json")
   RT_ROWS+=("| $n | $(us "$p50") µs | $(us "$p90") µs | $(us "$p99") µs | $(us "$max") µs | $cnt ($missed missed) | $(us "$dp50") / $(us "$dp99") / $(us "$dmax") µs ($dcnt) | $pp50 / $pp99 µs | $pw50 / $pw99 µs | $busy0 % / $busy1 % | $load0 → $load1 |")
+  RATIO_ROWS+=("| real time N = $n: loop | $(ratio_cells "$p50" "$p99" "$pp50" "$pp99" "$pw50" "$pw99") | $load0 → $load1 |")
+  RATIO_ROWS+=("| real time N = $n: swarm_bench_ddsping (during the run) | $(ratio_cells "$dp50" "$dp99" "$pp50" "$pp99" "$pw50" "$pw99") | $load0 → $load1 |")
   read -r _ a_rss a_hwm < <(grep '^agent1 ' "$dir/rss.txt") || true
   read -r _ c_rss c_hwm < <(grep '^coordinator ' "$dir/rss.txt") || true
   read -r _ w_rss w_hwm < <(grep '^simworld ' "$dir/rss.txt") || true
@@ -268,22 +318,26 @@ for n in $LS_SIZES; do
   rate=$(awk -v t="$ticks" -v s="$loop_s" 'BEGIN { printf "%.0f", t / s }')
   whole=$(awk -v t="$ticks" -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", t / (b - a) }')
   wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
+  RATIO_ROWS+=("| lockstep N = $n: loop (floor: ddsperf at the start) | $(ratio_cells "$lp50" "$lp99" "$sp50" "$sp99" "$sw50" "$sw99") | $load0 → $load1 |")
   LS_ROWS+=("| $n | $ticks | $(printf '%.2f' "$loop_s") s | **$rate** | $wall s | $whole | $(us "$lp50") / $(us "$lp99") µs | $busy0 % / $busy1 % | $load0 → $load1 |")
   ls_dom=$((ls_dom + 1))
 done
 
 # swarm run --lockstep (all processes including the recorder, as a user runs it), N = 4.
-dir=$OUT/swarm_run_4
-mkdir -p "$dir"
-gen_scenario 4 120 "$dir/scenario.yaml"
-sr_busy=$(wait_quiet)
-t0=$(now_s)
-spawn "$dir/swarm-run.log" "$BIN/swarm" run "$dir/scenario.yaml" --lockstep --out "$dir/out" --domain "$ls_dom" --timeout 120
-sr=$LAST_PID
-wait_exit "$sr" 150 || { echo "runtime_bench: swarm run did not end" >&2; exit 1; }
-t1=$(now_s)
-PIDS=()
-SR_ROW="swarm run --lockstep, N = 4, 12001 ticks (recorder writing log.csv): $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f s wall, %.0f ticks/s", b - a, 12001 / (b - a) }') (exit $WAIT_RC; others' CPU before: $sr_busy %)"
+SR_ROW="swarm run --lockstep: skipped (SWARM_RUN=0)"
+if [[ $SWARM_RUN != 0 ]]; then
+  dir=$OUT/swarm_run_4
+  mkdir -p "$dir"
+  gen_scenario 4 120 "$dir/scenario.yaml"
+  sr_busy=$(wait_quiet)
+  t0=$(now_s)
+  spawn "$dir/swarm-run.log" "$BIN/swarm" run "$dir/scenario.yaml" --lockstep --out "$dir/out" --domain "$ls_dom" --timeout 120
+  sr=$LAST_PID
+  wait_exit "$sr" 150 || { echo "runtime_bench: swarm run did not end" >&2; exit 1; }
+  t1=$(now_s)
+  PIDS=()
+  SR_ROW="swarm run --lockstep, N = 4, 12001 ticks (recorder writing log.csv): $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f s wall, %.0f ticks/s", b - a, 12001 / (b - a) }') (exit $WAIT_RC; others' CPU before: $sr_busy %)"
+fi
 
 {
   echo
@@ -303,6 +357,12 @@ SR_ROW="swarm run --lockstep, N = 4, 12001 ticks (recorder writing log.csv): $(a
   echo "| N | agent VmRSS | agent VmHWM | coordinator VmHWM | simworld VmHWM |"
   echo "|---|---|---|---|---|"
   printf '%s\n' "${RSS_ROWS[@]}"
+  echo
+  echo "Latency as a ratio to ddsperf of the same run (ddsperf: median per-s p50, worst per-s p99)"
+  echo "| row | p50 / ddsperf listener p50 | p99 / listener p99 | p50 / ddsperf waitset p50 | p99 / waitset p99 | load before → after |"
+  echo "|---|---|---|---|---|---|"
+  printf '%s\n' "${RATIO_ROWS[@]}"
+  echo "ddsperf at the start: listener $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs (p50 / p99)"
   echo
   echo "load at end: $(loadavg)"
 } | tee -a "$OUT/results.txt"
