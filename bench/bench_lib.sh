@@ -1,0 +1,99 @@
+# Shared by the runtime benchmarks (bench/runtime_bench.sh, bench/tick_profile.sh); sourced, not
+# run. Needs REPO (the repository root). Sets CYCLONEDDS_URI (loopback only, plus DDS_TAG and
+# CYCLONE_EXTRA) and gives the process bookkeeping: spawn, stop_pids, cleanup (trap EXIT),
+# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, and gen_scenario (needs BIN).
+
+# Loopback only, for our processes and for ddsperf alike. Cyclone merges a comma-separated list
+# of files and XML fragments in order, so the extras refine the loopback file (and cannot unpin lo
+# unless they name an interface themselves).
+CYCLONEDDS_URI="file://$REPO/deploy/cyclonedds-loopback.xml"
+if [[ -n ${DDS_TAG:-} ]]; then
+  CYCLONEDDS_URI+=",<CycloneDDS><Domain id=\"any\"><Discovery><Tag>$DDS_TAG</Tag></Discovery></Domain></CycloneDDS>"
+fi
+if [[ -n ${CYCLONE_EXTRA:-} ]]; then
+  if [[ $CYCLONE_EXTRA == *Interface* || $CYCLONE_EXTRA == *Peer* ]]; then
+    echo "bench: CYCLONE_EXTRA may not set interfaces or peers (the run stays on lo)" >&2
+    exit 2
+  fi
+  CYCLONEDDS_URI+=",$CYCLONE_EXTRA"
+fi
+export CYCLONEDDS_URI
+
+# ---- process bookkeeping -------------------------------------------------------------------
+PIDS=()
+SAMPLER=""
+LAST_PID=""
+spawn() {  # spawn LOG cmd...: background, remembered for cleanup; pid in LAST_PID
+  local log=$1
+  shift
+  "$@" >"$log" 2>&1 &
+  LAST_PID=$!
+  PIDS+=("$LAST_PID")
+}
+stop_pids() {  # TERM, up to 3 s, then KILL; only our own pids
+  local p alive
+  for p in "$@"; do kill -TERM "$p" 2>/dev/null || true; done
+  for _ in $(seq 30); do
+    alive=0
+    for p in "$@"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    ((alive)) || break
+    sleep 0.1
+  done
+  for p in "$@"; do kill -KILL "$p" 2>/dev/null || true; done
+  for p in "$@"; do wait "$p" 2>/dev/null || true; done
+}
+cleanup() {
+  if [[ -n $SAMPLER ]]; then stop_pids "$SAMPLER"; fi
+  ((${#PIDS[@]})) && stop_pids "${PIDS[@]}"
+  PIDS=()
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+
+wait_exit() {  # wait_exit PID SECONDS: 0 if it ended in time (status in WAIT_RC)
+  local pid=$1 limit=$2 t=0
+  while kill -0 "$pid" 2>/dev/null; do
+    if ((t >= limit * 10)); then return 1; fi
+    sleep 0.1
+    t=$((t + 1))
+  done
+  WAIT_RC=0
+  wait "$pid" || WAIT_RC=$?
+  return 0
+}
+finish_case() {  # after the world ended: others get 5 s to see RunControl, then are stopped
+  local p
+  for p in "${PIDS[@]}"; do wait_exit "$p" 5 || true; done
+  stop_pids "${PIDS[@]}"
+  PIDS=()
+}
+loadavg() { cut -d' ' -f1-3 /proc/loadavg; }
+# Per cent of both CPUs busy over one second (our own processes have ended when this is called,
+# so it is what others use). The load average lags by minutes and counts our own threads.
+cpu_busy() {
+  local a b
+  a=$(awk '/^cpu / { print $2 + $3 + $4 + $7 + $8, $5 + $6 }' /proc/stat)
+  sleep 1
+  b=$(awk '/^cpu / { print $2 + $3 + $4 + $7 + $8, $5 + $6 }' /proc/stat)
+  awk -v a="$a" -v b="$b" 'BEGIN { split(a, x, " "); split(b, y, " "); u = y[1] - x[1]; i = y[2] - x[2];
+    printf "%.0f", ((u + i) > 0 ? 100 * u / (u + i) : 0) }'
+}
+# Waits (up to QUIET_WAIT s, default 120) until others use < 15 % CPU; prints the last figure.
+wait_quiet() {
+  local t=0 busy
+  busy=$(cpu_busy)
+  while ((busy >= 15 && t < ${QUIET_WAIT:-120})); do
+    busy=$(cpu_busy)
+    t=$((t + 1))
+  done
+  echo "$busy"
+}
+now_s() { date +%s.%N; }
+
+# ---- scenarios -----------------------------------------------------------------------------
+# N single integrators on a square grid, 0.9 m apart (connected: rho2 = 2.3 m, and > r apart),
+# goals: the same grid 1.2x larger and turned by 0.3 rad about its centroid. Experiment 4's
+# gains. `swarm scenario` writes it: anyone can make the same file.
+gen_scenario() {  # gen_scenario N DURATION FILE
+  "$BIN/swarm" scenario grid "$1" --spacing 0.9 --goals scaled --duration "$2" -o "$3"
+}
