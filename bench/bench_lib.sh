@@ -2,7 +2,26 @@
 # Shared by the runtime benchmarks (bench/runtime_bench.sh, bench/tick_profile.sh); sourced, not
 # run. Needs REPO (the repository root). Sets CYCLONEDDS_URI (loopback only, plus DDS_TAG and
 # CYCLONE_EXTRA) and gives the process bookkeeping: spawn, stop_pids, cleanup (trap EXIT),
-# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, and gen_scenario (needs BIN).
+# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, gen_scenario (needs BIN), and
+# bench_args.
+
+# bench_args SCRIPT ARG: for -h/--help prints SCRIPT's header comment (up to `set -euo`) and
+# exits 0; for another option says so and exits 2; else sets BUILD (ARG, default REPO/build) and
+# BIN (BUILD/bin).
+bench_args() {
+  local name
+  name=$(basename "$1" .sh)
+  if [[ $2 == -h || $2 == --help ]]; then
+    sed -n '2,/^set -euo/p' "$1" | sed '$d; s/^# \{0,1\}//'
+    exit 0
+  fi
+  if [[ $2 == -* ]]; then
+    echo "$name: unknown option $2 (usage: bench/$name.sh [-h|--help] [BUILD_DIR])" >&2
+    exit 2
+  fi
+  BUILD=${2:-$REPO/build}
+  BIN=$BUILD/bin
+}
 
 # Loopback only, for our processes and for ddsperf alike. Cyclone merges a comma-separated list
 # of files and XML fragments in order, so the extras refine the loopback file (and cannot unpin lo

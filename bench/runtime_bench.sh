@@ -29,16 +29,9 @@
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [[ ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'
-  exit 0
-fi
-if [[ ${1:-} == -* ]]; then
-  echo "runtime_bench: unknown option $1 (usage: bench/runtime_bench.sh [-h|--help] [BUILD_DIR])" >&2
-  exit 2
-fi
-BUILD=${1:-$REPO/build}
-BIN=$BUILD/bin
+# shellcheck source=bench/bench_lib.sh
+source "$REPO/bench/bench_lib.sh"
+bench_args "${BASH_SOURCE[0]}" "${1:-}"  # BUILD, BIN
 RT_SECONDS=${RT_SECONDS:-20}
 DOMAIN_BASE=${DOMAIN_BASE:-60}
 RT_SIZES=${RT_SIZES-"4 32"}
@@ -46,8 +39,6 @@ LS_SIZES=${LS_SIZES-"4 16 64"}
 SWARM_RUN=${SWARM_RUN:-1}
 OUT=${OUT:-$(mktemp -d /tmp/swarm-runtime-bench.XXXXXX)}
 mkdir -p "$OUT"
-# shellcheck source=bench/bench_lib.sh
-source "$REPO/bench/bench_lib.sh"
 
 for p in swarm-simworld swarm-coordinator swarm-agent swarm swarm_bench_ddsping; do
   [[ -x $BIN/$p ]] || { echo "runtime_bench: $BIN/$p missing (build first)" >&2; exit 2; }

@@ -11,22 +11,15 @@
 #
 # Usage: bench/tick_profile.sh [-h|--help] [BUILD_DIR]   (default: build; programs in BUILD_DIR/bin)
 # Environment: N (default 4), RUN_S (run length, default 14), WARMUP_S (default 4), WINDOW_S
-# (default 5), DOMAIN (default 70), RECORDER (default 1; 0: without it, simworld --no-recorder), PERF (none, record,
-# sched; default none), OUT (default a new /tmp/swarm-tick-profile.*), DDS_TAG, CYCLONE_EXTRA
+# (default 5), DOMAIN (default 70), RECORDER (default 1; 0: without it, simworld --no-recorder),
+# PERF (none, record, sched; default none), OUT (default a new /tmp/swarm-tick-profile.*), DDS_TAG, CYCLONE_EXTRA
 # (as bench/runtime_bench.sh). All DDS traffic is pinned to loopback.
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-if [[ ${1:-} == -h || ${1:-} == --help ]]; then
-  sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed '$d; s/^# \{0,1\}//'
-  exit 0
-fi
-if [[ ${1:-} == -* ]]; then
-  echo "tick_profile: unknown option $1 (usage: bench/tick_profile.sh [-h|--help] [BUILD_DIR])" >&2
-  exit 2
-fi
-BUILD=${1:-$REPO/build}
-BIN=$BUILD/bin
+# shellcheck source=bench/bench_lib.sh
+source "$REPO/bench/bench_lib.sh"
+bench_args "${BASH_SOURCE[0]}" "${1:-}"  # BUILD, BIN
 N=${N:-4}
 RUN_S=${RUN_S:-14}
 WARMUP_S=${WARMUP_S:-4}
@@ -42,8 +35,6 @@ case $PERF in none | record | sched) ;; *)
   ;;
 esac
 ((WARMUP_S + WINDOW_S + 2 <= RUN_S)) || { echo "tick_profile: RUN_S must cover WARMUP_S + WINDOW_S + 2" >&2; exit 2; }
-# shellcheck source=bench/bench_lib.sh
-source "$REPO/bench/bench_lib.sh"
 for p in swarm-simworld swarm-coordinator swarm-agent swarm-recorder swarm; do
   [[ -x $BIN/$p ]] || { echo "tick_profile: $BIN/$p missing (build first)" >&2; exit 2; }
 done
