@@ -117,6 +117,10 @@ int World::Run() {
     stepper = std::make_unique<LockstepStepper>(context, link_.ready(), options_.expect_recorder,
                                                 options_.lockstep_timeout_s);
   } else {
+    // Real time reads swarm/ready no more: a re-announcement arriving later would leave the
+    // reader's data-available set and turn every wait into a busy loop (seen: 8.7 ms of CPU
+    // per 10 ms tick, bench/tick_profile.sh).
+    waitset_.detach(link_.ready().reader());
     stepper = std::make_unique<RealTimeStepper>(context, options_.command_timeout_s,
                                                 options_.command_max_age_s);
   }
