@@ -37,6 +37,11 @@ bool LockstepStepper::WaitFor(const std::function<bool()>& done) {
                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                             std::chrono::duration<double>(timeout_s_));
   for (;;) {
+    // swarm/ready stays attached (the recorder's progress comes on it), so every wake-up takes
+    // it: a sample left unread (an agent's late re-announcement, the recorder's progress while
+    // commands are awaited) keeps data-available set and turns each wait into a busy loop (seen:
+    // 4x the CPU and 0.6x the ticks/s at N = 16, docs/benchmarks.md, "Issue 10").
+    ready_.Take();
     if (done()) return true;
     if (c_.stopping()) return false;
     const auto now = std::chrono::steady_clock::now();
@@ -45,8 +50,7 @@ bool LockstepStepper::WaitFor(const std::function<bool()>& done) {
   }
 }
 
-bool LockstepStepper::RecorderThrough(std::int64_t tick) {
-  ready_.Take();
+bool LockstepStepper::RecorderThrough(std::int64_t tick) const {
   return ready_.ThroughTick(kRecorder) >= tick;
 }
 

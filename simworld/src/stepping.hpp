@@ -60,9 +60,11 @@ class LockstepStepper : public Stepper {
   void Finish(std::int64_t last_tick) override;
 
  private:
-  /// Waits until `done()` or the timeout; false on timeout or stop.
+  /// Waits until `done()` or the timeout, taking swarm/ready on every wake-up; false on timeout
+  /// or stop.
   bool WaitFor(const std::function<bool()>& done);
-  bool RecorderThrough(std::int64_t tick);
+  /// Whether the recorder reported every row through `tick` (as of WaitFor's last take).
+  bool RecorderThrough(std::int64_t tick) const;
 
   StepContext c_;
   runtime::ReadyBoard& ready_;
