@@ -37,6 +37,9 @@ DOMAIN_BASE=${DOMAIN_BASE:-60}
 RT_SIZES=${RT_SIZES-"4 32"}
 LS_SIZES=${LS_SIZES-"4 16 64"}
 SWARM_RUN=${SWARM_RUN:-1}
+SECURE=${SECURE:-}
+[[ -z $SECURE || $SECURE == sign || $SECURE == encrypt ]] ||
+  { echo "runtime_bench: SECURE must be sign or encrypt, not '$SECURE'" >&2; exit 2; }
 OUT=${OUT:-$(mktemp -d /tmp/swarm-runtime-bench.XXXXXX)}
 mkdir -p "$OUT"
 
@@ -66,12 +69,13 @@ ratio_cells() {
   echo "$(ratio "$1" "$3") | $(ratio "$2" "$4") | $(ratio "$1" "$5") | $(ratio "$2" "$6")"
 }
 
-# RSS sampler: every 0.25 s, the newest VmRSS/VmHWM (kB) of each given pid into FILE.
+# RSS and CPU sampler: every 0.25 s, the peak VmRSS, the newest VmHWM (kB) and the newest
+# user + system CPU time (clock ticks, /proc/PID/stat) of each given pid into FILE.
 start_sampler() {  # start_sampler FILE name=pid...
   local file=$1
   shift
   (
-    declare -A rss hwm
+    declare -A rss hwm cpu
     while :; do
       for kv in "$@"; do
         name=${kv%%=*}
@@ -81,12 +85,14 @@ start_sampler() {  # start_sampler FILE name=pid...
           h=$(awk '/^VmHWM:/ {print $2}' "/proc/$pid/status" 2>/dev/null || true)
           [[ -n $r ]] && ((r > ${rss[$name]:-0})) && rss[$name]=$r
           [[ -n $h ]] && hwm[$name]=$h
+          c=$(awk '{ sub(/^.*\) /, ""); print $12 + $13 }' "/proc/$pid/stat" 2>/dev/null || true)
+          [[ -n $c ]] && cpu[$name]=$c
         fi
       done
       : >"$file.tmp"
       for kv in "$@"; do
         name=${kv%%=*}
-        echo "$name ${rss[$name]:-0} ${hwm[$name]:-0}" >>"$file.tmp"
+        echo "$name ${rss[$name]:-0} ${hwm[$name]:-0} ${cpu[$name]:-0}" >>"$file.tmp"
       done
       mv "$file.tmp" "$file"
       sleep 0.25
@@ -115,12 +121,40 @@ ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: 
   echo "$med $worst"
 }
 
+# ---- secured runs (SECURE) -----------------------------------------------------------------
+SEC=()
+make_keys() {  # make_keys DIR: with SECURE, a keystore DIR/keys for DIR/scenario.yaml
+  [[ -n $SECURE ]] || return 0
+  "$BIN/swarm" keys init "$1/keys" >"$1/keys.log" 2>&1
+  "$BIN/swarm" keys issue "$1/keys" --scenario "$1/scenario.yaml" --data "$SECURE" >>"$1/keys.log" 2>&1
+  KEYS=$1/keys
+}
+sec() {  # sec NAME: SEC = the flags that make process NAME join secured (none when plain)
+  SEC=()
+  [[ -z $SECURE ]] || SEC=(--keys "$KEYS" --identity "$1")
+}
+# ready_after LOG T0 LIMIT: seconds from T0 until LOG shows simworld's "peers matched and ready"
+ready_after() {
+  local t=0
+  until grep -q "peers matched and ready" "$1" 2>/dev/null; do
+    ((t >= $3 * 20)) && { echo "-"; return; }
+    sleep 0.05
+    t=$((t + 1))
+  done
+  awk -v a="$2" -v b="$(now_s)" 'BEGIN { printf "%.2f", b - a }'
+}
+# cpu_s TICKS: CPU clock ticks as seconds
+cpu_s() {
+  awk -v c="$1" -v hz="$(getconf CLK_TCK)" 'BEGIN { printf "%.2f s", c / hz }'
+}
+
 # ---- the benchmark -------------------------------------------------------------------------
 {
   echo "machine: $(lscpu | sed -n 's/^Model name:[[:space:]]*//p'), $(nproc) CPUs, $(uname -sr)"
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)   load at start: $(loadavg)"
   echo "work directory: $OUT"
   echo "CYCLONEDDS_URI: $CYCLONEDDS_URI"
+  echo "protection of the runtime's processes: ${SECURE:-plain (not secured)}"
 } | tee "$OUT/results.txt"
 
 # The DDS floor at the start, before any of our processes run (the lockstep rows' baseline).
@@ -133,6 +167,7 @@ echo "ddsperf at the start (others' CPU $busy_s %, load $(loadavg)): listener p5
 
 RT_ROWS=()
 RSS_ROWS=()
+CPU_ROWS=()
 RATIO_ROWS=()
 dom=$DOMAIN_BASE
 for n in $RT_SIZES; do
@@ -142,18 +177,24 @@ for n in $RT_SIZES; do
   busy0=$(wait_quiet)
   load0=$(loadavg)
   # Consumers first, each with the scenario file, so they are ready before frame 0.
-  spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$dom" --scenario "$dir/scenario.yaml"
+  make_keys "$dir"
+  sec coordinator
+  spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$dom" --scenario "$dir/scenario.yaml" "${SEC[@]}"
   coord=$LAST_PID
   first_agent=""
   for id in $(seq 1 "$n"); do
-    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$dom" --scenario "$dir/scenario.yaml" --id "$id"
+    sec "agent-$id"
+    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$dom" --scenario "$dir/scenario.yaml" --id "$id" "${SEC[@]}"
     [[ -z $first_agent ]] && first_agent=$LAST_PID
   done
   sleep $((2 + n / 16))
+  sec simworld
+  t_world=$(now_s)
   spawn "$dir/simworld.log" "$BIN/swarm-simworld" --domain "$dom" --scenario "$dir/scenario.yaml" \
-    --no-recorder --latency-out "$dir/latency.json"
+    --no-recorder --latency-out "$dir/latency.json" "${SEC[@]}"
   world=$LAST_PID
   start_sampler "$dir/rss.txt" agent1="$first_agent" coordinator="$coord" simworld="$world"
+  discovery=$(ready_after "$dir/simworld.log" "$t_world" 30)
   # The plain DDS round trip, during the same run, on its own domain, at the same 100 Hz.
   sleep 3
   ping_secs=$((RT_SECONDS - 6))
@@ -179,9 +220,10 @@ for n in $RT_SIZES; do
   RT_ROWS+=("| $n | $(us "$p50") µs | $(us "$p90") µs | $(us "$p99") µs | $(us "$max") µs | $cnt ($missed missed) | $(us "$dp50") / $(us "$dp99") / $(us "$dmax") µs ($dcnt) | $pp50 / $pp99 µs | $pw50 / $pw99 µs | $busy0 % / $busy1 % | $load0 → $load1 |")
   RATIO_ROWS+=("| real time N = $n: loop | $(ratio_cells "$p50" "$p99" "$pp50" "$pp99" "$pw50" "$pw99") | $load0 → $load1 |")
   RATIO_ROWS+=("| real time N = $n: swarm_bench_ddsping (during the run) | $(ratio_cells "$dp50" "$dp99" "$pp50" "$pp99" "$pw50" "$pw99") | $load0 → $load1 |")
-  read -r _ a_rss a_hwm < <(grep '^agent1 ' "$dir/rss.txt") || true
-  read -r _ c_rss c_hwm < <(grep '^coordinator ' "$dir/rss.txt") || true
-  read -r _ w_rss w_hwm < <(grep '^simworld ' "$dir/rss.txt") || true
+  read -r _ a_rss a_hwm a_cpu < <(grep '^agent1 ' "$dir/rss.txt") || true
+  read -r _ c_rss c_hwm c_cpu < <(grep '^coordinator ' "$dir/rss.txt") || true
+  read -r _ w_rss w_hwm w_cpu < <(grep '^simworld ' "$dir/rss.txt") || true
+  CPU_ROWS+=("| $n | ${SECURE:-plain} | $(cpu_s "$a_cpu") | $(cpu_s "$c_cpu") | $(cpu_s "$w_cpu") | $discovery s | $(us "$p50") / $(us "$p99") µs |")
   RSS_ROWS+=("| $n | $(awk -v k="$a_rss" 'BEGIN{printf "%.1f", k/1024}') MB | $(awk -v k="$a_hwm" 'BEGIN{printf "%.1f", k/1024}') MB | $(awk -v k="$c_hwm" 'BEGIN{printf "%.1f", k/1024}') MB | $(awk -v k="$w_hwm" 'BEGIN{printf "%.1f", k/1024}') MB |")
   echo "real time N = $n: whole run (simworld's own line): $world_all" | tee -a "$OUT/results.txt"
   dom=$((dom + 3))
@@ -198,12 +240,16 @@ for n in $LS_SIZES; do
   busy0=$(wait_quiet)
   load0=$(loadavg)
   t0=$(now_s)
-  spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --lockstep
+  make_keys "$dir"
+  sec coordinator
+  spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --lockstep "${SEC[@]}"
   for id in $(seq 1 "$n"); do
-    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --id "$id" --lockstep
+    sec "agent-$id"
+    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --id "$id" --lockstep "${SEC[@]}"
   done
+  sec simworld
   spawn "$dir/simworld.log" "$BIN/swarm-simworld" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --lockstep \
-    --no-recorder --wait-peers 60 --latency-out "$dir/latency.json"
+    --no-recorder --wait-peers 60 --latency-out "$dir/latency.json" "${SEC[@]}"
   world=$LAST_PID
   if ! wait_exit "$world" $((dur * 3 + 90)); then
     echo "runtime_bench: lockstep simworld (N = $n) did not end in time" >&2
@@ -231,7 +277,10 @@ if [[ $SWARM_RUN != 0 ]]; then
   gen_scenario 4 120 "$dir/scenario.yaml"
   sr_busy=$(wait_quiet)
   t0=$(now_s)
-  spawn "$dir/swarm-run.log" "$BIN/swarm" run "$dir/scenario.yaml" --lockstep --out "$dir/out" --domain "$ls_dom" --timeout 120
+  make_keys "$dir"
+  sr_keys=()
+  [[ -z $SECURE ]] || sr_keys=(--keys "$KEYS")
+  spawn "$dir/swarm-run.log" "$BIN/swarm" run "$dir/scenario.yaml" --lockstep --out "$dir/out" --domain "$ls_dom" --timeout 120 "${sr_keys[@]}"
   sr=$LAST_PID
   wait_exit "$sr" 150 || { echo "runtime_bench: swarm run did not end" >&2; exit 1; }
   t1=$(now_s)
@@ -257,6 +306,11 @@ fi
   echo "| N | agent VmRSS | agent VmHWM | coordinator VmHWM | simworld VmHWM |"
   echo "|---|---|---|---|---|"
   printf '%s\n' "${RSS_ROWS[@]}"
+  echo
+  echo "CPU time (user + system) of each process over its whole life in the real-time run ($RT_SECONDS s of ticks; agents start 2 + N/16 s before simworld), discovery (simworld start -> 'peers matched and ready'); protection: ${SECURE:-plain}"
+  echo "| N | protection | agent 1 | coordinator | simworld | discovery | loop p50 / p99 |"
+  echo "|---|---|---|---|---|---|---|"
+  printf '%s\n' "${CPU_ROWS[@]}"
   echo
   echo "Latency as a ratio to ddsperf of the same run (ddsperf: median per-s p50, worst per-s p99)"
   echo "| row | p50 / ddsperf listener p50 | p99 / listener p99 | p50 / ddsperf waitset p50 | p99 / waitset p99 | load before → after |"
