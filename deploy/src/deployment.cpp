@@ -78,10 +78,19 @@ class Parser {
   fs::path File(const YAML::Node& node, const std::string& field) const {
     const fs::path p = reader_.String(node, field);
     const fs::path full = p.is_absolute() ? p : file_.parent_path() / p;
-    if (!fs::is_regular_file(full)) {
-      reader_.Fail(node, field, config::Render(node), "no such file (" + full.string() + ")");
+    // The error_code overloads: a path the OS refuses (e.g. ENAMETOOLONG, found by
+    // fuzz/deploy_config) is bad input like a missing file, not an exception.
+    std::error_code ec;
+    const fs::file_status st = fs::status(full, ec);
+    if (!fs::is_regular_file(st)) {
+      const bool missing = !ec || st.type() == fs::file_type::not_found;
+      reader_.Fail(node, field, config::Render(node),
+                   missing ? "no such file (" + full.string() + ")"
+                           : "cannot be read (" + full.string() + "): " + ec.message());
     }
-    return fs::weakly_canonical(full);
+    fs::path canonical = fs::weakly_canonical(full, ec);
+    if (ec) reader_.Fail(node, field, config::Render(node), "cannot be resolved: " + ec.message());
+    return canonical;
   }
 
   /// A string that goes into launch scripts and units, where it is quoted (emit.cpp): refused
