@@ -6,6 +6,8 @@ find_package(benchmark REQUIRED)
 # diagnostics the coordinator can publish (lambda2, the full pseudo-inverse). See docs/benchmarks.md.
 add_executable(swarm_bench_core core_bench.cpp)
 target_link_libraries(swarm_bench_core PRIVATE swarm::core benchmark::benchmark)
+# The processes' malloc settings (a header of its own; the benchmark links core alone).
+target_include_directories(swarm_bench_core PRIVATE ${PROJECT_SOURCE_DIR}/runtime/include)
 # CHOLMOD (Debian libsuitesparse-dev) only for the factorization comparison beside Eigen's; core
 # itself is Eigen only. Without it the comparison's CHOLMOD half is left out.
 find_path(SWARM_CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse)

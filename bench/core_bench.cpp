@@ -57,6 +57,7 @@
 #include "swarm/core/graph.hpp"
 #include "swarm/core/neighbour_grid.hpp"
 #include "swarm/core/scenario.hpp"
+#include "swarm/runtime/malloc_tuning.hpp"
 
 #if SWARM_BENCH_CHOLMOD
 #include <Eigen/CholmodSupport>
@@ -474,6 +475,9 @@ BENCHMARK(BM_FactorCholmodSimplicialLdlt)->Apply(Growth)->Unit(benchmark::kMicro
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The processes' malloc settings: without them the order of the benchmarks decided whether a
+  // tick's large blocks were returned to the system and faulted in again every iteration.
+  swarm::runtime::TuneMalloc();
   benchmark::AddCustomContext("swarm_compiler", SWARM_BENCH_COMPILER);
   benchmark::AddCustomContext("swarm_build_type", SWARM_BENCH_BUILD_TYPE);
   benchmark::AddCustomContext("swarm_cxx_flags", SWARM_BENCH_FLAGS);

@@ -4,11 +4,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "swarm/runtime/malloc_tuning.hpp"
 #include "swarm/scenario/load.hpp"
 #include "swarm/security/pki.hpp"
 
 int main(int argc, char** argv) {
   using namespace swarm::cli;
+  swarm::runtime::TuneMalloc();  // swarm sim and the in-process runs allocate as the processes do
   CLI::App app{"swarm: connectivity-preserving multi-robot control runtime"};
   app.require_subcommand(1);
   std::vector<CommandMain> commands{

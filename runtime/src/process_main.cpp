@@ -1,6 +1,5 @@
 #include "swarm/runtime/process_main.hpp"
 
-#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
@@ -9,6 +8,7 @@
 
 #include "swarm/config/error.hpp"
 #include "swarm/runtime/exit_codes.hpp"
+#include "swarm/runtime/malloc_tuning.hpp"
 #include "swarm/runtime/peer_watch.hpp"
 #include "swarm/runtime/security_config.hpp"
 #include "swarm/security/check.hpp"
@@ -17,9 +17,6 @@
 namespace swarm::runtime {
 
 namespace {
-/// Blocks of this size or more are mmapped (and unmapped when freed), see ProcessMain.
-constexpr int kMmapThresholdBytes = 256 * 1024;
-
 /// The participant QoS of a process with --keys (its files checked first: a bad one throws
 /// security::SecurityError naming it), and the first log line: whether the domain is secured.
 dds::Qos SecurityQos(const CommonOptions& common) {
@@ -48,13 +45,7 @@ int ProcessMain(CLI::App& app, int argc, char** argv, const ProcessSpec& spec,
     return app.exit(e) == 0 ? kExitOk : kExitBadInput;
   }
   BlockStopSignals();  // before the Bus starts Cyclone's threads
-  // Cyclone's receive buffers are 1 MiB rings (Sizing/ReceiveBufferSize), allocated as they
-  // fill and freed once drained. glibc raises its mmap threshold to a block's size when an
-  // mmapped block is freed, so every later ring came from a thread arena instead, whose holes
-  // small allocations split: RSS rose ~95 kB/min in simworld over 30 minutes (bench/soak.sh)
-  // while the heap in use stayed flat (heaptrack). A fixed threshold keeps rings mmapped, and
-  // a freed ring goes back to the system.
-  mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
+  TuneMalloc();
   try {
     InitLogging(spec.name, common.log_level);
     std::optional<LoadedScenario> loaded;
