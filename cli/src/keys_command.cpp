@@ -20,8 +20,8 @@ struct KeysOptions {
   std::string organization = "swarm";
   std::string scenario;
   std::string data = "encrypt";
-  int ca_days = 3650;
-  int identity_days = 365;
+  int ca_days = security::kDefaultCaDays;
+  int identity_days = security::kDefaultIdentityDays;
 };
 
 int Init(const KeysOptions& o) {

@@ -16,7 +16,8 @@ TopicGrant Commands(const std::string& partition) { return {{t::kCommand}, {part
 }  // namespace
 
 std::string Subject(const ProcessIdentity& identity, const std::string& organization) {
-  return "CN=" + identity.name + ",O=" + organization;
+  return "CN=" + identity.name + (identity.host.empty() ? "" : ",OU=" + identity.host) +
+         ",O=" + organization;
 }
 
 security::Grants GrantsFor(const ProcessIdentity& id) {
@@ -75,15 +76,23 @@ std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario) {
   return ids;
 }
 
+security::Validity IssueKeys(const security::Keystore& store,
+                             const std::vector<ProcessIdentity>& ids,
+                             const std::string& organization, security::DataProtection data,
+                             int days) {
+  security::WriteGovernance(store, data);
+  const security::Validity validity = security::ValidFor(days);
+  for (const ProcessIdentity& id : ids) {
+    security::IssueIdentity(store, id.name, Subject(id, organization), GrantsFor(id), validity);
+  }
+  return validity;
+}
+
 std::vector<ProcessIdentity> IssueScenarioKeys(const security::Keystore& store,
                                                const Scenario& scenario,
                                                security::DataProtection data, int days) {
-  security::WriteGovernance(store, data);
-  const security::Validity validity = security::ValidFor(days);
   const std::vector<ProcessIdentity> ids = ScenarioIdentities(scenario);
-  for (const ProcessIdentity& id : ids) {
-    security::IssueIdentity(store, id.name, Subject(id, scenario.name), GrantsFor(id), validity);
-  }
+  IssueKeys(store, ids, scenario.name, data, days);
   return ids;
 }
 

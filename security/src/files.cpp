@@ -81,6 +81,43 @@ void InitKeystore(const Keystore& store, const std::string& organization, int da
   WritePublicFile(store.permissions_ca_cert(), permissions_ca.cert_pem);
 }
 
+bool OpenOrInitKeystore(const Keystore& store, const std::string& organization, int ca_days) {
+  const fs::path certs[] = {store.identity_ca_cert(), store.permissions_ca_cert()};
+  const fs::path keys[] = {store.identity_ca_key(), store.permissions_ca_key()};
+  const char* names[] = {"identity", "permissions"};
+  bool any = false;
+  for (int i = 0; i < 2; ++i) any = any || fs::exists(certs[i]) || fs::exists(keys[i]);
+  if (!any) {
+    InitKeystore(store, organization, ca_days);
+    return true;
+  }
+  const std::string where = "keystore '" + store.dir().string() + "': ";
+  for (int i = 0; i < 2; ++i) {
+    if (!fs::exists(keys[i])) {
+      throw SecurityError(where + "no " + names[i] + " CA key " + keys[i].filename().string() +
+                          " (a host's key directory holds only the CA certificates): give the "
+                          "keystore that issued it, or a new directory");
+    }
+    const Credential ca =
+        ReadCredential(certs[i], keys[i], (std::string(names[i]) + " CA").c_str());
+    const std::string want = "CN=swarm " + std::string(names[i]) + " CA,O=" + organization;
+    const std::string subject = CertificateSubject(ca.cert_pem);
+    if (subject != want) {
+      throw SecurityError(where + "its " + names[i] + " CA is '" + subject + "', not '" + want +
+                          "': it belongs to another deployment or scenario; give its own "
+                          "keystore, or a new directory");
+    }
+    try {
+      VerifyCertificate(ca.cert_pem, ca.cert_pem, ca.key_pem);
+    } catch (const SecurityError& e) {
+      throw SecurityError(where + certs[i].string() + ": " + e.what() +
+                          " (remove the keystore to start over; every identity must then be "
+                          "re-issued)");
+    }
+  }
+  return false;
+}
+
 void WriteGovernance(const Keystore& store, DataProtection data) {
   const Credential ca =
       ReadCredential(store.permissions_ca_cert(), store.permissions_ca_key(), "permissions CA");

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <filesystem>
+#include <tuple>
 
 #include "support/files.hpp"
 
@@ -72,6 +74,55 @@ TEST(Keystore, IssueWithoutCaNamesTheMissingFile) {
     EXPECT_NE(std::string(e.what()).find("identity_ca"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cannot read"), std::string::npos) << e.what();
   }
+}
+
+/// What OpenOrInitKeystore throws, or "" if it returns; `created` gets its result.
+std::string OpenOrInitError(const Keystore& store, const std::string& organization,
+                            bool* created = nullptr) {
+  try {
+    const bool c = OpenOrInitKeystore(store, organization, 10);
+    if (created != nullptr) *created = c;
+    return "";
+  } catch (const SecurityError& e) {
+    return e.what();
+  }
+}
+
+TEST(Keystore, OpenOrInitCreatesOnceThenKeepsTheCasOfTheSameOrganisationOnly) {
+  const Keystore store(testing::TestDir("keystore_open") / "keys");
+  bool created = false;
+  EXPECT_EQ(OpenOrInitError(store, "lab", &created), "");
+  EXPECT_TRUE(created);
+  const std::string ca = ReadTextFile(store.identity_ca_cert(), "identity CA");
+  EXPECT_EQ(OpenOrInitError(store, "lab", &created), "");
+  EXPECT_FALSE(created);
+  EXPECT_EQ(ReadTextFile(store.identity_ca_cert(), "identity CA"), ca);  // kept
+  const std::string other = OpenOrInitError(store, "field");
+  EXPECT_NE(other.find("keystore '" + store.dir().string() + "'"), std::string::npos) << other;
+  EXPECT_NE(other.find("'CN=swarm identity CA,O=lab', not 'CN=swarm identity CA,O=field'"),
+            std::string::npos)
+      << other;
+  // A copy with the certificates only (a host's key directory) is refused, and left so.
+  fs::remove(store.permissions_ca_key());
+  const std::string half = OpenOrInitError(store, "lab");
+  EXPECT_NE(half.find("no permissions CA key permissions_ca.key"), std::string::npos) << half;
+  EXPECT_FALSE(fs::exists(store.permissions_ca_key()));
+}
+
+TEST(Keystore, OpenOrInitRefusesExpiredCas) {
+  const Keystore store(testing::TestDir("keystore_expired"));
+  const auto now = Clock::now();
+  const Validity past{now - std::chrono::hours(48), now - std::chrono::hours(24)};
+  for (const auto& [cert, key, name] :
+       {std::tuple{store.identity_ca_cert(), store.identity_ca_key(), "identity"},
+        std::tuple{store.permissions_ca_cert(), store.permissions_ca_key(), "permissions"}}) {
+    const Credential ca = CreateCa(std::string("CN=swarm ") + name + " CA,O=lab", past);
+    WriteSecretFile(key, ca.key_pem);
+    WritePublicFile(cert, ca.cert_pem);
+  }
+  const std::string error = OpenOrInitError(store, "lab");
+  EXPECT_NE(error.find(store.identity_ca_cert().string()), std::string::npos) << error;
+  EXPECT_NE(error.find("expired"), std::string::npos) << error;
 }
 
 }  // namespace

@@ -27,14 +27,15 @@ enum class Role { kWorld, kCoordinator, kAgent, kDriver, kRecorder, kLauncher, k
 struct ProcessIdentity {
   std::string name;  ///< e.g. "agent-3": the certificate's CN and its keystore directory.
   Role role = Role::kViewer;
-  int robot_id = -1;  ///< Agents and drivers only.
+  int robot_id = -1;   ///< Agents and drivers only.
+  std::string host{};  ///< The host it runs on in a deployment (OU= of its subject), else "".
 };
 
 /// The e-stop topic another part of the runtime publishes (granted to the estop identity).
 inline constexpr const char* kEstopTopic = "swarm/estop";
 
 /// The certificate subject of `identity` in `organization` (the scenario or deployment name):
-/// "CN=agent-3,O=experiment2".
+/// "CN=agent-3,O=experiment2", or with a host "CN=agent-3,OU=robot3,O=lab".
 std::string Subject(const ProcessIdentity& identity, const std::string& organization);
 
 /// Exactly what `identity`'s role may publish and subscribe to.
@@ -44,9 +45,15 @@ security::Grants GrantsFor(const ProcessIdentity& identity);
 /// launcher, estop, view, agent-K for each controlled robot, driver-K for each robot.
 std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario);
 
-/// Writes the governance document (`data` protection) and issues every identity of
-/// ScenarioIdentities into `store` (initialised by security::InitKeystore), valid `days` days.
-/// Returns the identities issued.
+/// Writes the governance document (`data` protection) and issues each of `ids` (subjects in
+/// `organization`, grants of its role) into `store` (initialised by security::InitKeystore),
+/// valid `days` days, replacing older ones of the same names. Returns their validity.
+security::Validity IssueKeys(const security::Keystore& store,
+                             const std::vector<ProcessIdentity>& ids,
+                             const std::string& organization, security::DataProtection data,
+                             int days);
+
+/// IssueKeys of every identity of ScenarioIdentities, in the scenario's name. Returns them.
 std::vector<ProcessIdentity> IssueScenarioKeys(const security::Keystore& store,
                                                const Scenario& scenario,
                                                security::DataProtection data, int days);

@@ -17,6 +17,11 @@
 
 namespace swarm::security {
 
+/// Default validity: CAs outlive the identities they issue, so re-issuing (rotation) needs no
+/// new CA.
+inline constexpr int kDefaultCaDays = 3650;
+inline constexpr int kDefaultIdentityDays = 365;
+
 /// Paths in a keystore directory.
 class Keystore {
  public:
@@ -41,6 +46,13 @@ class Keystore {
 /// "CN=swarm identity CA,O=`organization`" and "CN=swarm permissions CA,O=...". Refuses
 /// (SecurityError) when a CA is already there: re-running must not orphan issued identities.
 void InitKeystore(const Keystore& store, const std::string& organization, int days);
+
+/// Initialises `store` like InitKeystore when it holds no CA; otherwise checks that it is a
+/// whole keystore of `organization` that can still issue: both CA keys there (not a host's copy
+/// without them), both CA subjects "CN=swarm ... CA,O=`organization`", both CAs valid now.
+/// Returns true when it created the CAs; throws SecurityError naming the keystore and what does
+/// not fit.
+bool OpenOrInitKeystore(const Keystore& store, const std::string& organization, int ca_days);
 
 /// Writes governance.xml and its signature governance.p7s (replacing them).
 void WriteGovernance(const Keystore& store, DataProtection data);
