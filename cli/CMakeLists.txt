@@ -15,7 +15,7 @@ add_executable(swarm
   src/process_tag.cpp
   src/keys_command.cpp
 )
-target_link_libraries(swarm PRIVATE swarm::runtime swarm::sim swarm::scenario swarm::launch swarm::deploy swarm::driver swarm::mocap swarm::runlog_run
+target_link_libraries(swarm PRIVATE swarm::runtime swarm::sim swarm::scenario swarm::launch swarm::deploy swarm::deploy_keys swarm::driver swarm::mocap swarm::runlog_run
                       CLI11::CLI11)
 # `swarm report` finds report/plot.py and scenarios/ in the source tree.
 target_compile_definitions(swarm PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

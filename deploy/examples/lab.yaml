@@ -1,10 +1,12 @@
 # The paper's lab: four robots tracked by motion capture, a base station.
 #   swarm deploy deploy/examples/lab.yaml --emit out/lab
-# writes out/lab/<host>/ for every host below (launch.sh, cyclonedds.xml, systemd/, configs).
+# writes out/lab/<host>/ for every host below (launch.sh, cyclonedds.xml, systemd/, configs);
+# with --secure also each host's DDS Security identities in out/lab/<host>/keys.
 # Fields and checks: deploy/include/swarm/deploy/deployment.hpp.
 name: lab
 scenario: ../../scenarios/experiment2.yaml
-domain: 0
+domain: 1               # the swarm's; robot4's ROS 2 nodes keep theirs (0, create3.yaml): a
+                        # secured swarm domain (--secure) would refuse them, unsecured as they are
 lease: 1.0              # s: a robot computer that drops off is noticed within it
 spdp_interval: 0.5      # s: how soon a returning one is rediscovered
 bin_dir: /usr/local/bin # where `cmake --install build` put swarm-*

@@ -286,6 +286,13 @@ const char* KindName(Kind kind) {
   return ProgramName(kind) + std::char_traits<char>::length("swarm-");
 }
 
+std::string ProcessName(const ProcessSpec& p) {
+  std::string name = KindName(p.kind);
+  if (p.id >= 0) name += "-" + std::to_string(p.id);
+  if (p.kind == Kind::kCoordinator && p.strength != 100) name += "-" + std::to_string(p.strength);
+  return name;
+}
+
 const HostSpec& Deployment::WorldHost() const {
   for (const HostSpec& h : hosts) {
     for (const ProcessSpec& p : h.run) {

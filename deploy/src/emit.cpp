@@ -80,15 +80,6 @@ std::string CommentSafe(const std::string& s) {
   return out;
 }
 
-/// The process's name on its host: "agent-1", "coordinator", "coordinator-50" (a standby).
-std::string ProcessName(const ProcessSpec& p) {
-  std::ostringstream name;
-  name << KindName(p.kind);
-  if (p.id >= 0) name << '-' << p.id;
-  if (p.kind == Kind::kCoordinator && p.strength != 100) name << '-' << p.strength;
-  return name.str();
-}
-
 std::string ConfigFileName(const ProcessSpec& p) {
   return p.kind == Kind::kMocap ? "mocap.yaml" : "driver-" + std::to_string(p.id) + ".yaml";
 }
@@ -112,7 +103,7 @@ bool HasRecorder(const Deployment& d) {
   return false;
 }
 
-std::vector<Arg> Arguments(const Deployment& d, const ProcessSpec& p) {
+std::vector<Arg> Arguments(const Deployment& d, const ProcessSpec& p, bool secured) {
   std::vector<Arg> a{{"--domain", false}, {std::to_string(d.domain), false}};
   const std::string wait = Number(d.start_wait_s);
   const auto [readers, writers] = PoseReadersAndCommandWriters(d);
@@ -165,6 +156,11 @@ std::vector<Arg> Arguments(const Deployment& d, const ProcessSpec& p) {
                          {ConfigFileName(p), true}});
       break;
   }
+  if (secured) {
+    a.insert(
+        a.end(),
+        {{"--keys", false}, {kHostKeyDir, true}, {"--identity", false}, {ProcessName(p), false}});
+  }
   for (const std::string& extra : p.args) a.push_back({extra, false});
   return a;
 }
@@ -179,7 +175,7 @@ std::string Header(const Deployment& d, const HostSpec& h, const char* comment) 
   return comment + CommentSafe(o.str()) + "\n";
 }
 
-std::string LaunchScript(const Deployment& d, const HostSpec& h) {
+std::string LaunchScript(const Deployment& d, const HostSpec& h, bool secured) {
   std::ostringstream o;
   o << "#!/usr/bin/env bash\n" << Header(d, h, "#");
   o << R"SH(#
@@ -220,7 +216,7 @@ trap stop_all EXIT  # also if this script itself fails: never leave a process be
 )SH";
   for (const ProcessSpec& p : h.run) {
     o << "start " << ProcessName(p) << " \"$bin/" << ProgramName(p.kind) << "\"";
-    for (const Arg& a : Arguments(d, p)) {
+    for (const Arg& a : Arguments(d, p, secured)) {
       o << " " << (a.host_path ? "\"$here\"/" + ShellQuote(a.text) : ShellQuote(a.text));
     }
     o << "\n";
@@ -249,7 +245,7 @@ std::string UnitName(const Deployment& d, const ProcessSpec& p) {
   return "swarm-" + d.name + "-" + ProcessName(p) + ".service";
 }
 
-std::string Unit(const Deployment& d, const HostSpec& h, const ProcessSpec& p) {
+std::string Unit(const Deployment& d, const HostSpec& h, const ProcessSpec& p, bool secured) {
   const std::string root = d.install_dir + "/" + h.name;
   std::ostringstream o;
   o << Header(d, h, "#");
@@ -261,7 +257,7 @@ std::string Unit(const Deployment& d, const HostSpec& h, const ProcessSpec& p) {
     << UnitQuote("CYCLONEDDS_URI=file://" + root + "/cyclonedds.xml", false)
     << "\nEnvironment=SWARM_HOST=" << h.name << "\nWorkingDirectory=" << UnitLiteral(root)
     << "\nExecStart=" << UnitQuote(d.bin_dir + "/" + ProgramName(p.kind), false);
-  for (const Arg& a : Arguments(d, p)) {
+  for (const Arg& a : Arguments(d, p, secured)) {
     o << " " << UnitQuote(a.host_path ? root + "/" + a.text : a.text, true);
   }
   // The processes zero their robot's command and leave DDS on SIGTERM (exit 0).
@@ -279,7 +275,7 @@ std::string Target(const Deployment& d, const HostSpec& h) {
   return o.str();
 }
 
-std::string Readme(const Deployment& d, const HostSpec& h) {
+std::string Readme(const Deployment& d, const HostSpec& h, bool secured) {
   std::ostringstream o;
   o << Header(d, h, "#") << "\nProcesses on this host:\n";
   for (const ProcessSpec& p : h.run) o << "  " << ProcessName(p) << "\n";
@@ -289,6 +285,12 @@ std::string Readme(const Deployment& d, const HostSpec& h) {
     << "           systemctl start swarm-" << d.name << ".target\n"
     << "DDS:       cyclonedds.xml (interface " << h.interface << ", unicast peers, lease "
     << Number(d.lease_s) << " s)\n";
+  if (secured) {
+    o << "Security:  " << kHostKeyDir
+      << "/ (DDS Security: the CA certificates, the governance and this host's identities,\n"
+         "           each process joins as its own name; key.pem files are private keys, mode\n"
+         "           0600: copy with modes kept, e.g. rsync -a or scp -rp, and to no other host)\n";
+  }
   return o.str();
 }
 
@@ -329,14 +331,14 @@ std::string CycloneConfigXml(const Deployment& d, const HostSpec& host) {
   return o.str();
 }
 
-HostFiles EmitHost(const Deployment& d, const HostSpec& host) {
+HostFiles EmitHost(const Deployment& d, const HostSpec& host, bool secured) {
   HostFiles files;
   files["cyclonedds.xml"] = CycloneConfigXml(d, host);
-  files["launch.sh"] = LaunchScript(d, host);
-  files["README.txt"] = Readme(d, host);
+  files["launch.sh"] = LaunchScript(d, host, secured);
+  files["README.txt"] = Readme(d, host, secured);
   files["systemd/swarm-" + d.name + ".target"] = Target(d, host);
   for (const ProcessSpec& p : host.run) {
-    files["systemd/" + UnitName(d, p)] = Unit(d, host, p);
+    files["systemd/" + UnitName(d, p)] = Unit(d, host, p, secured);
     if (!p.config.empty()) files[ConfigFileName(p)] = ReadFile(p.config);
     if (p.kind == Kind::kSimworld || p.kind == Kind::kMocap) {
       files["scenario.yaml"] = ReadFile(d.scenario_file);
@@ -345,10 +347,10 @@ HostFiles EmitHost(const Deployment& d, const HostSpec& host) {
   return files;
 }
 
-int EmitAll(const Deployment& d, const fs::path& dir) {
+int EmitAll(const Deployment& d, const fs::path& dir, bool secured) {
   int written = 0;
   for (const HostSpec& host : d.hosts) {
-    for (const auto& [rel, text] : EmitHost(d, host)) {
+    for (const auto& [rel, text] : EmitHost(d, host, secured)) {
       const fs::path path = dir / host.name / rel;
       fs::create_directories(path.parent_path());
       std::ofstream out(path, std::ios::trunc);

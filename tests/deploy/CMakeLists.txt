@@ -1,8 +1,9 @@
-# swarm deploy: deployment files, emitted per-host files, launch scripts on loopback
-# (DDS domains 221-222). The multi-host tests in network namespaces are netns_test.cpp.
+# swarm deploy: deployment files, emitted per-host files (secured: per-host key directories),
+# launch scripts on loopback (DDS domains 221-222). The multi-host tests in network namespaces
+# are netns_test.cpp.
 swarm_add_gtest(deploy_test
-  SOURCES deployment_test.cpp
-  LIBS swarm::deploy swarm::dds swarm::launch
+  SOURCES deployment_test.cpp secure_deploy_test.cpp
+  LIBS swarm::deploy swarm::dds swarm::launch swarm::security
   LABELS quick
   TIMEOUT 120)
 add_dependencies(deploy_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)

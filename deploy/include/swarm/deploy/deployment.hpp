@@ -74,6 +74,10 @@ struct ProcessSpec {
 const char* ProgramName(ProcessSpec::Kind kind);
 const char* KindName(ProcessSpec::Kind kind);
 
+/// The process's name on its host: "agent-1", "coordinator", "coordinator-50" (a standby). It
+/// names its log, its unit and, secured, its identity (keys.hpp).
+std::string ProcessName(const ProcessSpec& p);
+
 /// One computer.
 struct HostSpec {
   std::string name;
