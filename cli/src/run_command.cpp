@@ -22,6 +22,8 @@
 // kRecorderWait, saying so when it takes long); only then is anything still running stopped,
 // all at once (SIGTERM, kStopGrace, SIGKILL). Ctrl-C sends SIGTERM to every process at once
 // and waits the same way, so the recorder still writes what it has.
+// Secured (--keys DIR, or --secure: a fresh keystore in OUT/keys), each process joins with its
+// own identity, named as it is launched.
 // --view also starts swarm-view (first, with --scenario so it serves at once; it exits 2 s
 // after the run ends) and prints its URL.
 #include <unistd.h>
@@ -41,6 +43,7 @@
 #include "commands.hpp"
 #include "interrupt.hpp"
 #include "swarm/launch/group.hpp"
+#include "swarm/runtime/access_policy.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/security_config.hpp"
 #include "swarm/runtime/topics.hpp"
@@ -71,6 +74,7 @@ struct RunOptions {
   bool view = false;
   int view_port = 8765;
   std::string keys_dir;  // a secured domain: the keystore of `swarm keys`
+  bool secure = false;   // a secured domain with a fresh keystore in OUT/keys
 };
 
 // The runtime's programs sit beside this one (build/bin or the install prefix's bin).
@@ -149,7 +153,19 @@ std::string LastLine(const fs::path& p) {
   return last;
 }
 
-int RunDistributed(const RunOptions& o) {
+/// --secure: a fresh keystore OUT/keys for `scenario` (replacing an older one there), every
+/// identity of a run issued; returns its path.
+fs::path FreshKeystore(const Scenario& scenario, const fs::path& out) {
+  const fs::path keys = fs::absolute(out / "keys");
+  fs::remove_all(keys);
+  const security::Keystore store(keys);
+  security::InitKeystore(store, scenario.name, security::kDefaultCaDays);
+  runtime::IssueScenarioKeys(store, scenario, security::DataProtection::kEncrypt,
+                             security::kDefaultIdentityDays);
+  return keys;
+}
+
+int RunDistributed(RunOptions o) {
   if (o.world == "sim" && (!o.mocap_config.empty() || !o.replay_log.empty())) {
     std::fprintf(stderr,
                  "swarm run: --mocap-config needs --world mocap, --replay --world replay\n");
@@ -179,6 +195,14 @@ int RunDistributed(const RunOptions& o) {
   const fs::path out = o.out_dir;
   const fs::path logs = out / "processes";
   fs::create_directories(logs);
+  if (o.secure) {
+    o.keys_dir = FreshKeystore(scenario, out).string();
+    std::fprintf(stderr,
+                 "swarm run: secured (topic data encrypted) with a fresh keystore in %s: one "
+                 "identity per process; it holds the CA keys too (reuse it with --keys, or "
+                 "delete it)\n",
+                 o.keys_dir.c_str());
+  }
   CatchInterrupts();
 
   // Replay: the log is assumed about as long as the scenario (else give --timeout).
@@ -315,10 +339,15 @@ CommandMain AddRunCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out_dir, "Output directory (created)")->required();
   cmd->add_flag("--lockstep", opt->lockstep,
                 "Deterministic lockstep (the world waits for every command of a tick)");
-  cmd->add_option("--keys", opt->keys_dir,
-                  "Secured domain: the keystore DIR of `swarm keys init` / `swarm keys issue "
-                  "--scenario` (each process joins with its own identity in DIR/identities)")
-      ->check(CLI::ExistingDirectory);
+  auto* keys = cmd->add_option("--keys", opt->keys_dir,
+                               "Secured domain: the keystore DIR of `swarm keys init` / `swarm "
+                               "keys issue --scenario` (each process joins with its own "
+                               "identity in DIR/identities)")
+                   ->check(CLI::ExistingDirectory);
+  cmd->add_flag("--secure", opt->secure,
+                "Secured domain with a fresh keystore for the scenario in OUT/keys (replaced if "
+                "there; topic data encrypted): like `swarm keys init` + `issue` then --keys")
+      ->excludes(keys);
   cmd->add_option("--domain", opt->domain, "DDS domain id (give parallel runs different ids)")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();

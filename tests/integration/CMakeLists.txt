@@ -51,3 +51,12 @@ swarm_add_gtest(integration_secure_test
   LIBS swarm::runtime swarm::launch nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)
+
+# swarm run --secure: a fresh keystore in the out directory, and a secured lockstep experiment 2
+# (5 s) equals swarm sim. DDS domain 20.
+swarm_add_gtest(integration_secure_run_test
+  SOURCES secure_run_test.cpp
+  LIBS swarm::launch
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(integration_secure_run_test swarm swarm-simworld swarm-coordinator swarm-agent swarm-recorder)
