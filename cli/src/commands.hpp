@@ -35,14 +35,16 @@ using runtime::kExitOk;
 /// `swarm sim SCENARIO --out DIR`: the in-process reference runner.
 CommandMain AddSimCommand(CLI::App& app);
 
-/// `swarm run SCENARIO --out DIR [--lockstep] [--domain ID]`: the distributed runtime on this host.
+/// `swarm run SCENARIO --out DIR [--lockstep] [--domain ID] [--secure | --keys DIR]`: the
+/// distributed runtime on this host.
 CommandMain AddRunCommand(CLI::App& app);
 
 /// `swarm report [--out DIR] [--runner run|sim] [--quick]`: every shipped scenario and the
 /// formation sweep, then the figures and the results page with the claims table.
 CommandMain AddReportCommand(CLI::App& app);
 
-/// `swarm deploy DEPLOYMENT --emit DIR`: per-host files of a deployment across hosts.
+/// `swarm deploy DEPLOYMENT --emit DIR [--secure [--keys KEYSTORE]]`: per-host files of a
+/// deployment across hosts, secured with per-host key directories.
 CommandMain AddDeployCommand(CLI::App& app);
 
 /// `swarm scenario grid|random N -o FILE [...]`: a generated scenario file (many robots,
