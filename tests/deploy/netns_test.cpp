@@ -12,6 +12,9 @@
 //   stopped, the others keep running; the link comes back and the robot rejoins.
 // - Rate-limited robot links (tc tbf) and 2 % packet loss (XmitLossiness): the run completes
 //   connected and the logs say how late data was.
+// - Secured (`swarm deploy --secure`): every process joins with its own identity from its
+//   host's key directory, and experiment 2 completes connected without collision (DDS domain
+//   27).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -39,7 +42,8 @@ const std::vector<std::string> kHosts = {"base", "robot1", "robot2", "robot3", "
 /// A deployment of experiment 2 over the lab's five hosts, emitted and launched.
 class LabRun {
  public:
-  LabRun(const std::string& name, double duration_s, int domain, int loss_permille = 0)
+  LabRun(const std::string& name, double duration_s, int domain, int loss_permille = 0,
+         bool secure = false)
       : dir_(TestDir(name)), lab_(kHosts), creates_(4) {
     const fs::path scenario = ShortScenario(dir_, "experiment2", duration_s);
     std::ostringstream y;
@@ -64,7 +68,7 @@ class LabRun {
     }
     std::ofstream(dir_ / "deployment.yaml") << y.str();
     const auto r = RunCommand(Program("swarm") + " deploy " + (dir_ / "deployment.yaml").string() +
-                              " --emit " + (dir_ / "hosts").string());
+                              " --emit " + (dir_ / "hosts").string() + (secure ? " --secure" : ""));
     if (r.exit_code != 0) throw std::runtime_error("swarm deploy failed: " + r.output);
   }
 
@@ -337,6 +341,35 @@ TEST(MultiHost, RateLimitedLossyLinksStillComplete) {
   EXPECT_GT(lag["count"].get<std::size_t>(), 0u);
   EXPECT_TRUE(summary.contains("late_commands"));
   EXPECT_GT(latency["count"].get<int>(), 0);
+  if (!HasFailure()) run.Cleanup();
+}
+
+TEST(MultiHost, SecuredExperiment2CompletesAcrossFiveHosts) {
+  SKIP_WITHOUT_NETNS();
+  LabRun run("multihost_secure", 12.0, 27, /*loss_permille=*/0, /*secure=*/true);
+  run.Start();
+  const auto codes = run.Wait(90s);
+  ExpectAllExitedZero(codes, run);
+  ExpectEveryCreateDroveAndWasStopped(run);
+  ExpectConnectedWithoutCollisions(run.Summary());
+  // Each process joined as itself, with the files of its own host's key directory.
+  std::map<std::string, std::vector<std::string>> processes = {
+      {"base", {"coordinator", "recorder", "simworld"}}};
+  for (const char* id : {"1", "2", "3", "4"}) {
+    processes[std::string("robot") + id] = {std::string("agent-") + id,
+                                            std::string("driver-") + id};
+  }
+  for (const auto& [host, names] : processes) {
+    for (const std::string& name : names) {
+      const std::string log = ReadText(run.Log(host, name));
+      EXPECT_NE(log.find("domain 27: secured as CN=" + name + ",OU=" + host +
+                         ",O=multihost_secure (topic data ENCRYPT), keystore " +
+                         run.HostDir(host).string() + "/keys"),
+                std::string::npos)
+          << host << " " << name << ":\n"
+          << log.substr(0, 600);
+    }
+  }
   if (!HasFailure()) run.Cleanup();
 }
 
