@@ -6,7 +6,8 @@
 // one; the two must agree line for line except on the lines that carry those strings (bin=,
 // start, ExecStart=, Environment=, WorkingDirectory=, the header comment), and those must read
 // back, by bash's and systemd's quoting rules (tests/support/emitted_words.hpp), as the words
-// the deployment asks for. So no value can add a line, end a quote, or expand.
+// the deployment asks for. So no value can add a line, end a quote, or expand; emitted plain
+// or secured alike.
 
 #include <sstream>
 #include <string>
@@ -72,9 +73,12 @@ inline void CheckEmitted(const deploy::Deployment& d) {
   using detail::StartsWith;
   const deploy::Deployment shadow = detail::Shadow(d);
   constexpr const char* kHere = "/HERE";  // where launch.sh will be
-  for (std::size_t h = 0; h < d.hosts.size(); ++h) {
-    const deploy::HostFiles files = deploy::EmitHost(d, d.hosts[h]);
-    const deploy::HostFiles plain = deploy::EmitHost(shadow, shadow.hosts[h]);
+  // Plain and secured (--keys <host dir>/keys --identity NAME added to every process).
+  for (std::size_t e = 0; e < 2 * d.hosts.size(); ++e) {
+    const std::size_t h = e / 2;
+    const bool secured = e % 2 == 1;
+    const deploy::HostFiles files = deploy::EmitHost(d, d.hosts[h], secured);
+    const deploy::HostFiles plain = deploy::EmitHost(shadow, shadow.hosts[h], secured);
     FUZZ_CHECK(files.size() == plain.size(), "the same files");
     const std::string root = d.install_dir + "/" + d.hosts[h].name;
     const std::string shadow_root = shadow.install_dir + "/" + d.hosts[h].name;
