@@ -51,3 +51,21 @@ swarm_add_gtest(integration_secure_test
   LIBS swarm::runtime swarm::launch nlohmann_json::nlohmann_json
   LABELS integration
   TIMEOUT 300)
+
+# swarm-test-insider (test-only): a process with a permitted identity that lies in the payload
+# of its commands (another robot's id), for the break-in tests.
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+add_executable(swarm-test-insider insider_main.cpp)
+target_link_libraries(swarm-test-insider PRIVATE swarm::runtime spdlog::spdlog CLI11::CLI11)
+
+# Break-in tests of a secured domain (issue 11, items 3-5): an insider lying in the payload, bad
+# key material refused at start, replayed packets (in a network namespace: root, skipped
+# otherwise). DDS domains 90-92.
+swarm_add_gtest(integration_secure_attack_test
+  SOURCES secure_attack_test.cpp
+  LIBS swarm::runtime swarm::launch swarm::security swarm::scenario
+  LABELS integration
+  TIMEOUT 300)
+add_dependencies(integration_secure_attack_test swarm swarm-simworld swarm-coordinator swarm-agent
+                 swarm-recorder swarm-test-insider)

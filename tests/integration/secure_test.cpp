@@ -19,6 +19,7 @@
 #include "support/child.hpp"
 #include "support/files.hpp"
 #include "support/process.hpp"
+#include "support/secure_keys.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/topics.hpp"
 
@@ -34,14 +35,7 @@ constexpr int kDomain = 86;
 
 /// A keystore for experiment 2 in `dir`/keys.
 fs::path Keys(const fs::path& dir) {
-  const fs::path keys = dir / "keys";
-  const std::string scenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
-  const auto init = testing::RunCommand(Program("swarm") + " keys init " + keys.string());
-  EXPECT_EQ(init.exit_code, 0) << init.output;
-  const auto issue = testing::RunCommand(Program("swarm") + " keys issue " + keys.string() +
-                                         " --scenario " + scenario);
-  EXPECT_EQ(issue.exit_code, 0) << issue.output;
-  return keys;
+  return testing::ScenarioKeys(dir, std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml");
 }
 
 fs::path TestDir(const std::string& name) {
