@@ -99,6 +99,7 @@ TEST(SecureAttack, AnInsiderWithAgent2sIdentityLyingInThePayloadNeverCommandsRob
   // Each command reader saw the lies and dropped them, saying where they came from.
   const std::string simworld = ProcessLog(out, "simworld");
   const long long dropped = Number(simworld, R"((\d+) not of their partition's robot)");
+  std::cout << "insider: " << written << " lies written, " << dropped << " dropped by simworld\n";
   EXPECT_GT(dropped, 100) << simworld;
   EXPECT_LE(dropped, written) << simworld;
   const std::string warning =
