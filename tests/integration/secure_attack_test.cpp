@@ -214,8 +214,6 @@ TEST(SecureAttack, ReplayedPacketsOfSecuredRunsChangeNothing) {
   const fs::path keys = testing::ScenarioKeys(dir, scenario.string());
 
   testing::NetnsLab lab({"host"});
-  const std::string ns = lab.Namespace("host");
-  ASSERT_EQ(testing::RunCommand("ip -n " + ns + " route add 224.0.0.0/4 dev lo").exit_code, 0);
   std::optional<testing::UdpResender> resender;
   std::optional<testing::UdpCapture> capture;
   {

@@ -3,7 +3,7 @@
 // an unsecured participant on the same domain receives no pose frame and nothing it writes
 // (commands for robot 1, a connectivity sample of strength 1000 with beta = 0, run control
 // "finished") reaches the run; an agent for robot 1 started with agent 2's identity cannot
-// publish in robot 1's partition (a lie in the payload is CommandOrigin's: tests/runtime); the
+// publish in robot 1's partition (a lie in the payload: secure_attack_test.cpp); the
 // operator's `swarm set --keys` is accepted and an unsecured one is answered by nobody. A process
 // whose keystore lacks its identity, or holds another identity's permissions, refuses to start
 // naming the file. DDS domain 86.
