@@ -194,15 +194,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
                                                    [](const RobotSpec& r) { return !r.script; }))),
       poses_(bus, scenario, kDeepHistory, options.lockstep, peers),
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(kDeepHistory)),
-      // Keep-all, not kDeepHistory: a flood of another partition's writer's samples carrying a
-      // robot's id could otherwise push that robot's genuine commands out before they are
-      // taken (simworld/src/command_inbox.cpp).
-      command_reader_(bus.command(),
-                      [] {
-                        auto q = t::CommandReaderQos(kDeepHistory);
-                        q.keep_all();
-                        return q;
-                      }()),
+      command_reader_(bus.command(), t::EveryRobotCommandReaderQos()),
       command_origin_(command_reader_.handle()),
       run_end_(bus),
       scenario_reader_(bus.scenario(), t::LatchedQos()),

@@ -39,6 +39,12 @@ Qos CommandReaderQos(int32_t depth, std::optional<int> robot_id, std::optional<D
   return q;
 }
 
+Qos EveryRobotCommandReaderQos() {
+  Qos q = CommandReaderQos(1);
+  q.keep_all();
+  return q;
+}
+
 Qos LatchedQos() {
   Qos q;
   q.reliable().transient_local().keep_last(1);

@@ -8,27 +8,13 @@
 #include "swarm/runtime/wire.hpp"
 
 namespace swarm::simworld {
-namespace {
-
-/// Every robot's partition, keep-all: the history is per instance (robot_id) whatever the
-/// writer, so with keep-last a writer permitted in another robot's partition that puts this
-/// robot's id in its samples (dropped by CommandOrigin, but only once taken) would push the
-/// genuine command out before it is taken: a secured lockstep run stalled at tick 1
-/// (tests/integration/secure_attack_test.cpp). Drain takes everything each time.
-dds::Qos ReaderQos() {
-  dds::Qos q = runtime::topics::CommandReaderQos(1);
-  q.keep_all();
-  return q;
-}
-
-}  // namespace
 
 CommandInbox::CommandInbox(runtime::Bus& bus, const Scenario& scenario, LoopLatency& latency,
                            WorldStats& stats)
     : scenario_(scenario),
       ids_(scenario),
       latency_(latency),
-      reader_(bus.command(), ReaderQos()),
+      reader_(bus.command(), runtime::topics::EveryRobotCommandReaderQos()),
       origin_(reader_.handle()),
       latest_(scenario.robots.size()),
       stats_(stats) {}

@@ -67,6 +67,13 @@ Qos CommandWriterQos(const std::vector<int>& robot_ids,
 Qos CommandReaderQos(int32_t depth, std::optional<int> robot_id = std::nullopt,
                      std::optional<Duration> deadline = std::nullopt);
 
+/// CommandReaderQos for a reader of every robot's partition that must not lose a command
+/// (simworld, recorder): keep-all. A reader's history is per instance (robot_id) whatever the
+/// writer, so with keep-last a writer permitted in robot 2's partition putting robot 1's id in
+/// its samples (dropped by CommandOrigin, but only once taken) pushes robot 1's genuine command
+/// out before it is taken (idl/TOPICS.md, "The payload cannot lie"). Take everything each time.
+Qos EveryRobotCommandReaderQos();
+
 /// swarm/scenario, swarm/run_control, swarm/ready (keyed: per process) and the three live
 /// update topics (keyed per request or update, so each is kept): reliable,
 /// transient-local, keep-last 1, so a process that joins late still receives the current
