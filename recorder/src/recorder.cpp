@@ -194,7 +194,7 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
                                                    [](const RobotSpec& r) { return !r.script; }))),
       poses_(bus, scenario, kDeepHistory, options.lockstep, peers),
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(kDeepHistory)),
-      command_reader_(bus.command(), t::CommandReaderQos(kDeepHistory)),
+      command_reader_(bus.command(), t::EveryRobotCommandReaderQos()),
       command_origin_(command_reader_.handle()),
       run_end_(bus),
       scenario_reader_(bus.scenario(), t::LatchedQos()),

@@ -14,7 +14,7 @@ CommandInbox::CommandInbox(runtime::Bus& bus, const Scenario& scenario, LoopLate
     : scenario_(scenario),
       ids_(scenario),
       latency_(latency),
-      reader_(bus.command(), runtime::topics::CommandReaderQos(1)),
+      reader_(bus.command(), runtime::topics::EveryRobotCommandReaderQos()),
       origin_(reader_.handle()),
       latest_(scenario.robots.size()),
       stats_(stats) {}

@@ -182,7 +182,7 @@ TEST(SecureDeploy, DefaultKeystoreIsBesideTheHostDirectoriesAndUnsecuredEmitsHav
 TEST(SecureDeploy, BadCombinationsExitTwoNamingTheKeystore) {
   const fs::path dir = testing::TestDir("secure_deploy_bad");
   // --keys, --data and --days are --secure's.
-  for (const std::string flags :
+  for (const std::string& flags :
        {"--keys " + (dir / "ks").string(), std::string("--days 3"), std::string("--data sign")}) {
     const auto r = Deploy(dir / "out", flags);
     EXPECT_EQ(r.exit_code, 2) << flags << ": " << r.output;

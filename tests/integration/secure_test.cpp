@@ -3,7 +3,7 @@
 // an unsecured participant on the same domain receives no pose frame and nothing it writes
 // (commands for robot 1, a connectivity sample of strength 1000 with beta = 0, run control
 // "finished") reaches the run; an agent for robot 1 started with agent 2's identity cannot
-// publish in robot 1's partition (a lie in the payload is CommandOrigin's: tests/runtime); the
+// publish in robot 1's partition (a lie in the payload: secure_attack_test.cpp); the
 // operator's `swarm set --keys` is accepted and an unsecured one is answered by nobody. A process
 // whose keystore lacks its identity, or holds another identity's permissions, refuses to start
 // naming the file. DDS domain 86.
@@ -19,6 +19,7 @@
 #include "support/child.hpp"
 #include "support/files.hpp"
 #include "support/process.hpp"
+#include "support/secure_keys.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/topics.hpp"
 
@@ -34,14 +35,7 @@ constexpr int kDomain = 86;
 
 /// A keystore for experiment 2 in `dir`/keys.
 fs::path Keys(const fs::path& dir) {
-  const fs::path keys = dir / "keys";
-  const std::string scenario = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
-  const auto init = testing::RunCommand(Program("swarm") + " keys init " + keys.string());
-  EXPECT_EQ(init.exit_code, 0) << init.output;
-  const auto issue = testing::RunCommand(Program("swarm") + " keys issue " + keys.string() +
-                                         " --scenario " + scenario);
-  EXPECT_EQ(issue.exit_code, 0) << issue.output;
-  return keys;
+  return testing::ScenarioKeys(dir, std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml");
 }
 
 fs::path TestDir(const std::string& name) {
