@@ -25,8 +25,14 @@ bench_args() {
 
 # Loopback only, for our processes and for ddsperf alike. Cyclone merges a comma-separated list
 # of files and XML fragments in order, so the extras refine the loopback file (and cannot unpin lo
-# unless they name an interface themselves).
-CYCLONEDDS_URI="file://$REPO/deploy/cyclonedds-loopback.xml"
+# unless they name an interface themselves). LOOPBACK_XML replaces the loopback file (e.g. another
+# checkout's, to measure its binaries with the configuration they shipped with).
+LOOPBACK_XML=${LOOPBACK_XML:-$REPO/deploy/cyclonedds-loopback.xml}
+grep -q '<NetworkInterface name="lo"' "$LOOPBACK_XML" || {
+  echo "bench: $LOOPBACK_XML does not pin the lo interface" >&2
+  exit 2
+}
+CYCLONEDDS_URI="file://$LOOPBACK_XML"
 if [[ -n ${DDS_TAG:-} ]]; then
   CYCLONEDDS_URI+=",<CycloneDDS><Domain id=\"any\"><Discovery><Tag>$DDS_TAG</Tag></Discovery></Domain></CycloneDDS>"
 fi

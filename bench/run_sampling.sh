@@ -7,7 +7,7 @@
 # given, more configuration inside <Domain> (fault injection, buffer sizes).
 pin_loopback() {
   [[ -n ${CYCLONEDDS_URI:-} ]] && return 0
-  export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>$1</Tag></Discovery>${2:-}</Domain></CycloneDDS>"
+  export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General><Discovery><Tag>$1</Tag></Discovery>${2:-}</Domain></CycloneDDS>"
 }
 
 # stretch_scenario SRC SECONDS DST: SRC with its `duration:` replaced by SECONDS.

@@ -14,5 +14,10 @@
   multicast group is joined on lo only; without it Cyclone picks the first non-loopback
   interface (eth0 here) and multicasts on it. multicast="true" because Linux does not flag lo
   as multicast-capable, and Cyclone would otherwise fall back to unicast-only discovery.
+  AllowMulticast spdp: multicast for participant discovery only; user data (and the rest of
+  discovery) goes unicast to each matched reader. With multicast for data, every participant of
+  the domain on this host woke for every data packet of the domain, its own included (27 of 46
+  thread wake-ups per tick at N = 4), and the runtime's own DDS round trip took about twice as long:
+  docs/benchmarks.md, "Issue 15".
 -->
-<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General></Domain></CycloneDDS>
+<CycloneDDS><Domain id="any"><General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>

@@ -43,7 +43,7 @@ trap cleanup EXIT
 trap 'exit 130' INT TERM
 
 export CYCLONEDDS_URI="<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface \
-name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>${SWARM_DDS_TAG:-vrpn-real-check-$$}\
+name=\"lo\" multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General><Discovery><Tag>${SWARM_DDS_TAG:-vrpn-real-check-$$}\
 </Tag></Discovery></Domain></CycloneDDS>"
 domain=${SWARM_VRPN_DOMAIN:-228}
 

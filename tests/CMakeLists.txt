@@ -9,7 +9,7 @@ string(SHA1 _swarm_build_hash "${CMAKE_BINARY_DIR}")
 string(SUBSTRING "${_swarm_build_hash}" 0 8 _swarm_build_hash)
 function(swarm_test_dds_env out name)
   set(${out}
-      "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General><Discovery><Tag>${name}-${_swarm_build_hash}</Tag></Discovery></Domain></CycloneDDS>"
+      "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General><Discovery><Tag>${name}-${_swarm_build_hash}</Tag></Discovery></Domain></CycloneDDS>"
       PARENT_SCOPE)
 endfunction()
 

@@ -5,11 +5,14 @@
 namespace swarm::dds {
 
 const std::string& LoopbackConfigXml() {
-  // Keep in step with deploy/cyclonedds-loopback.xml.
+  // Keep in step with deploy/cyclonedds-loopback.xml (tests/dds checks it). AllowMulticast spdp:
+  // multicast for participant discovery only, user data unicast to each matched reader; with
+  // multicast data every participant of the domain woke for every packet of the domain
+  // (docs/benchmarks.md, "Issue 15").
   static const std::string xml =
       "<CycloneDDS><Domain id=\"any\"><General><Interfaces>"
       "<NetworkInterface name=\"lo\" multicast=\"true\"/>"
-      "</Interfaces></General></Domain></CycloneDDS>";
+      "</Interfaces><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>";
   return xml;
 }
 

@@ -443,5 +443,18 @@ TEST(DdsTest, DefaultParticipantStaysOnLoopback) {
   std::filesystem::remove(trace_file);
 }
 
+// No domain: the built-in loopback configuration is the shipped file's, and both send user data
+// unicast (multicast for discovery only; docs/benchmarks.md, "Issue 15").
+TEST(DdsTest, LoopbackConfigIsTheShippedFile) {
+  std::ifstream in(std::string(SWARM_SOURCE_DIR) + "/deploy/cyclonedds-loopback.xml");
+  ASSERT_TRUE(in.good());
+  std::string line, config;
+  while (std::getline(in, line)) {
+    if (line.rfind("<CycloneDDS>", 0) == 0) config = line;
+  }
+  EXPECT_EQ(config, LoopbackConfigXml());
+  EXPECT_NE(config.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << config;
+}
+
 }  // namespace
 }  // namespace swarm::dds

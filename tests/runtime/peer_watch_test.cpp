@@ -108,7 +108,8 @@ TEST(PeerWatch, AKilledPeerIsLostWhenItsLeaseExpires) {
   // Both sides on loopback with a 1 s participant lease (as deployments use).
   const std::string config =
       "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" "
-      "multicast=\"true\"/></Interfaces></General><Discovery><LeaseDuration>1s</LeaseDuration>"
+      "multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General>"
+      "<Discovery><LeaseDuration>1s</LeaseDuration>"
       "</Discovery></Domain></CycloneDDS>";
   dds::Participant participant(85, config);
   const PeerWatch watch(participant);
