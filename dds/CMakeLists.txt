@@ -6,6 +6,7 @@ add_library(swarm_dds
   src/config.cpp
   src/entity.cpp
   src/error.cpp
+  src/listener.cpp
   src/pubsub.cpp
   src/qos.cpp
   src/ros2.cpp

@@ -9,18 +9,22 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "swarm.h"
+#include "swarm/dds/listener.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/topics.hpp"
 
@@ -454,6 +458,106 @@ TEST(DdsTest, LoopbackConfigIsTheShippedFile) {
   }
   EXPECT_EQ(config, LoopbackConfigXml());
   EXPECT_NE(config.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos) << config;
+}
+
+/// What a DataAvailable callback saw: the ticks it took.
+struct Seen {
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<std::uint64_t> ticks;
+
+  /// Waits (bounded) until `n` ticks are in.
+  bool WaitFor(std::size_t n) {
+    std::unique_lock lock(mu);
+    return cv.wait_for(lock, kDataTimeout, [&] { return ticks.size() >= n; });
+  }
+};
+
+// Domain 112.
+// The writer is in this process, so Cyclone delivers on the writing thread here; across
+// processes it is the receive thread (bench/tick_profile.sh counts its wake-ups).
+TEST(DdsTest, DataAvailableTakesEachArrivalUntilDestroyed) {
+  const Participant p = MakeParticipant(112);
+  const Topic<swarm_msg_Command> topic(p, Unique(topics::kCommand), &swarm_msg_Command_desc,
+                                       topics::CommandQos(1));
+  Writer<swarm_msg_Command> writer(topic, topics::CommandQos(topics::kTickWriterDepth));
+  Reader<swarm_msg_Command> reader(topic, topics::CommandQos(topics::kTickWriterDepth));
+  ASSERT_TRUE(writer.wait_for_subscriptions(1, kMatchTimeout));
+  // One sample before the listener: it does not call the callback, Drain() does.
+  writer.write(swarm_msg_Command{1, 0, 0, 0, 0, 0});
+  ASSERT_TRUE(WaitForData(p, reader, kDataTimeout));
+  EXPECT_GT(dds_triggered(reader.read_condition()), 0);  // its read condition
+
+  Seen seen;
+  std::optional<DataAvailable> listener;
+  listener.emplace(reader, [&] {
+    const std::lock_guard lock(seen.mu);
+    for (const swarm_msg_Command& c : reader.take_copies()) seen.ticks.push_back(c.tick);
+    seen.cv.notify_all();
+  });
+  {
+    const std::lock_guard lock(seen.mu);
+    EXPECT_TRUE(seen.ticks.empty()) << "called for a sample that arrived before it";
+  }
+  listener->Drain();
+  ASSERT_TRUE(seen.WaitFor(1));
+  EXPECT_EQ(dds_triggered(reader.read_condition()), 0);
+  for (std::uint64_t k = 1; k <= 4; ++k) writer.write(swarm_msg_Command{1, k, 0, 0, 0, 0});
+  ASSERT_TRUE(seen.WaitFor(5));
+  {
+    const std::lock_guard lock(seen.mu);
+    EXPECT_EQ(seen.ticks, (std::vector<std::uint64_t>{0, 1, 2, 3, 4}));
+  }
+  listener->Rethrow();  // nothing thrown
+
+  listener.reset();  // removed: the next sample stays in the reader
+  writer.write(swarm_msg_Command{1, 5, 0, 0, 0, 0});
+  ASSERT_TRUE(WaitForData(p, reader, kDataTimeout));
+  const std::vector<swarm_msg_Command> left = reader.take_copies();
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left[0].tick, 5u);
+  const std::lock_guard lock(seen.mu);
+  EXPECT_EQ(seen.ticks.size(), 5u);
+}
+
+// Domain 113.
+TEST(DdsTest, DataAvailableKeepsTheCallbacksExceptionForItsOwner) {
+  const Participant p = MakeParticipant(113);
+  const Topic<swarm_msg_Command> topic(p, Unique(topics::kCommand), &swarm_msg_Command_desc,
+                                       topics::CommandQos(1));
+  Writer<swarm_msg_Command> writer(topic, topics::CommandQos(topics::kTickWriterDepth));
+  Reader<swarm_msg_Command> reader(topic, topics::CommandQos(topics::kTickWriterDepth));
+  ASSERT_TRUE(writer.wait_for_subscriptions(1, kMatchTimeout));
+  g_logged = 0;
+  SetLogSink(&CountingSink);
+  Seen seen;
+  const DataAvailable listener(reader, [&] {
+    const std::lock_guard lock(seen.mu);
+    for (const swarm_msg_Command& c : reader.take_copies()) seen.ticks.push_back(c.tick);
+    seen.cv.notify_all();
+    throw std::runtime_error("tick " + std::to_string(seen.ticks.back()) + " refused");
+  });
+  // Rethrown on this thread once kept (the callback keeps it just after it was seen to run).
+  const auto rethrown = [&]() -> std::string {
+    const auto deadline = std::chrono::steady_clock::now() + kDataTimeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      try {
+        listener.Rethrow();
+      } catch (const std::runtime_error& e) {
+        return e.what();
+      }
+      std::this_thread::sleep_for(1ms);
+    }
+    return "nothing rethrown";
+  };
+  writer.write(swarm_msg_Command{1, 7, 0, 0, 0, 0});
+  ASSERT_TRUE(seen.WaitFor(1));
+  EXPECT_EQ(rethrown(), "tick 7 refused");
+  writer.write(swarm_msg_Command{1, 8, 0, 0, 0, 0});
+  ASSERT_TRUE(seen.WaitFor(2));             // still called after it threw
+  EXPECT_EQ(rethrown(), "tick 7 refused");  // the first is kept
+  EXPECT_EQ(g_logged.load(), 1);
+  SetLogSink(nullptr);
 }
 
 }  // namespace
