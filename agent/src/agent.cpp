@@ -17,7 +17,10 @@ namespace t = runtime::topics;
 
 namespace {
 
+/// Run()'s poll interval before the run has data (readiness is re-announced) and in lockstep.
 constexpr auto kWaitTimeout = std::chrono::milliseconds(10);
+/// Longest wait once the listeners answer the ticks (estop, run end, updates wake it at once).
+constexpr auto kIdleTimeout = std::chrono::milliseconds(100);
 
 std::string MissingIds(const Scenario& scenario, const runtime::FrameReading& r) {
   std::string out;
@@ -48,8 +51,7 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const Agent
       estop_(bus, "agent " + std::to_string(id_)),
       updates_(bus, "agent " + std::to_string(id_)),
       waitset_(bus.participant()) {
-  waitset_.attach(poses_.reader());
-  waitset_.attach(connectivity_reader_);
+  // Poses and connectivity are the listeners' (Run()), not the waitset's.
   waitset_.attach(run_end_.reader());
   waitset_.attach(estop_.reader());
   waitset_.attach(updates_.reader());
@@ -61,6 +63,10 @@ std::uint64_t Agent::LastKnownTick() const {
   // newest frame's tick.
   if (last_answered_) return *last_answered_;
   return frame_ ? frame_->reading.tick : 0;
+}
+
+std::int64_t Agent::NextTick() const {
+  return last_answered_ ? static_cast<std::int64_t>(*last_answered_) + 1 : 0;
 }
 
 void Agent::Publish(std::uint64_t tick, const Command& command) {
@@ -170,13 +176,58 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
                 cmd.omega_radps);
 }
 
+void Agent::OnData() {
+  const std::lock_guard lock(mu_);
+  const std::int64_t now_ns = runtime::MonotonicNs();
+  // An update due at the tick about to be answered must be in first (a look at its reader).
+  updates_.Poll(live_, NextTick());
+  TakePoses(now_ns);
+  TakeConnectivity(now_ns);
+  CheckStaleness(runtime::MonotonicNs());
+  AnswerIfReady(now_ns);
+}
+
+std::optional<runtime::RunEnd> Agent::OnWake() {
+  const std::lock_guard lock(mu_);
+  TakeStop();
+  LogMatches();
+  if (const auto end = run_end_.Poll()) return end;
+  const std::int64_t now_ns = runtime::MonotonicNs();
+  ready_.Poll(now_ns, poses_.matched() > 0 && connectivity_reader_.matched_publications() > 0);
+  updates_.Poll(live_, NextTick());
+  CheckStaleness(now_ns);
+  return std::nullopt;
+}
+
+dds::Duration Agent::WaitTimeout(std::int64_t now_ns) const {
+  const std::lock_guard lock(mu_);
+  if (!frame_ || !connectivity_) return kWaitTimeout;
+  if (options_.lockstep || stale_zeroed_) return kIdleTimeout;
+  // Stale once the older of the two is stale_after old: wake just after that.
+  const std::int64_t stale_at = std::min(frame_->received_ns, connectivity_->received_ns) +
+                                static_cast<std::int64_t>(options_.stale_after_s * 1e9);
+  const dds::Duration until =
+      std::chrono::nanoseconds(stale_at - now_ns) + std::chrono::milliseconds(1);
+  return std::clamp<dds::Duration>(until, std::chrono::milliseconds(1), kIdleTimeout);
+}
+
+void Agent::StopListening() {
+  pose_listener_.reset();
+  connectivity_listener_.reset();
+}
+
 int Agent::Run() {
   spdlog::info("agent for robot {} (index {}) of '{}' started: {} robots, {}, stale after {} s{}",
                id_, index_, scenario_.name, scenario_.robots.size(),
                scenario_.model == RobotModel::kUnicycle ? "unicycle" : "single integrator",
                options_.stale_after_s, options_.lockstep ? " (lockstep: staleness off)" : "");
+  pose_listener_.emplace(poses_.reader(), [this] { OnData(); });
+  connectivity_listener_.emplace(connectivity_reader_, [this] { OnData(); });
+  pose_listener_->Drain();  // what arrived before the listeners
   for (;;) {
     if (stop_.Requested()) {
+      StopListening();  // no answer may follow the zero
+      const std::lock_guard lock(mu_);
       const std::uint64_t tick = LastKnownTick();
       Publish(tick, Command{});
       // Let the zero command reach the matched readers before the writer goes away.
@@ -185,23 +236,17 @@ int Agent::Run() {
                    stop_.signal_number(), tick);
       return runtime::kExitOk;
     }
-    waitset_.wait(kWaitTimeout);
-    TakeStop();
-    LogMatches();
-    if (const auto end = run_end_.Poll()) {
+    waitset_.wait(WaitTimeout(runtime::MonotonicNs()));
+    pose_listener_->Rethrow();
+    connectivity_listener_->Rethrow();
+    if (const auto end = OnWake()) {
+      StopListening();
       spdlog::info("run {} at tick {}: exiting ({} ticks answered)", end->Describe(), end->tick,
-                   answered_);
+                   answered_.load());
       // The world has the last command, but the recorder may not yet: deliver it first.
       dds_wait_for_acks(command_writer_.handle(), DDS_MSECS(500));
       return runtime::kExitOk;
     }
-    const std::int64_t now_ns = runtime::MonotonicNs();
-    ready_.Poll(now_ns, poses_.matched() > 0 && connectivity_reader_.matched_publications() > 0);
-    updates_.Poll(live_, last_answered_ ? static_cast<std::int64_t>(*last_answered_) + 1 : 0);
-    TakePoses(now_ns);
-    TakeConnectivity(now_ns);
-    CheckStaleness(runtime::MonotonicNs());
-    AnswerIfReady(now_ns);
   }
 }
 

@@ -5,12 +5,21 @@
 /// its data is stale, incomplete, when it is stopped, or while an emergency stop (swarm/estop)
 /// covers its robot (a zero at once on receipt, then every tick it answers). Live updates of
 /// goals and gains (swarm/update) join its LiveScenario as they arrive.
+///
+/// Threads (docs/runtime.md, "Hot path"): pose frames and connectivity are taken, and the tick
+/// answered, by data-available listeners on Cyclone's receive thread, so a sample is acted on
+/// without waking this process's own thread. Run()'s thread waits for the rest (run end,
+/// estop, live updates, stop signals) and for the moment data would turn stale. Both hold
+/// `mu_` for everything they touch, including the writes of commands.
 
+#include <atomic>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/core/schedule.hpp"
+#include "swarm/dds/listener.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
@@ -46,10 +55,10 @@ class Agent {
   Agent& operator=(const Agent&) = delete;
 
   /// Runs until RunControl finished/aborted (returns 0) or a stop signal (publishes a zero
-  /// command, returns 0).
+  /// command, returns 0). Ticks are answered only while it runs.
   int Run();
-  /// Ticks answered so far (Run()'s thread, or after it).
-  std::int64_t answered() const { return answered_; }
+  /// Ticks answered so far (any thread).
+  std::int64_t answered() const { return answered_.load(); }
 
  private:
   struct HeldFrame {
@@ -62,6 +71,18 @@ class Agent {
     std::int64_t received_ns = 0;
   };
 
+  /// The listeners' work: takes poses and connectivity and answers the tick when it can.
+  void OnData();
+  /// Run()'s thread, after a wait: estop, run end, readiness, updates, staleness. Returns the
+  /// run's end once seen.
+  std::optional<runtime::RunEnd> OnWake();
+  /// How long Run()'s thread may wait: until the held data would turn stale (real time), else
+  /// a poll interval.
+  dds::Duration WaitTimeout(std::int64_t now_ns) const;
+  /// Removes both listeners (waits for a call in progress; mu_ must not be held).
+  void StopListening();
+  /// The first tick not answered yet (live updates for earlier ticks are late).
+  std::int64_t NextTick() const;
   void TakePoses(std::int64_t now_ns);
   void TakeConnectivity(std::int64_t now_ns);
   void LogMatches();
@@ -90,11 +111,15 @@ class Agent {
   runtime::UpdateFollower updates_;  ///< Live updates (swarm set), added to live_.
   dds::WaitSet waitset_;
 
+  /// Held by the listeners and by Run()'s thread for all of the loop's state: the members
+  /// below, live_, the readers' and the intake's takes, ready_, estop_, updates_, the rate
+  /// limiters and the command writes. Not held while removing the listeners.
+  mutable std::mutex mu_;
   std::optional<HeldFrame> frame_;
   std::optional<HeldConnectivity> connectivity_;
   std::optional<std::uint64_t> last_answered_;
   bool stale_zeroed_ = false;
-  std::int64_t answered_ = 0;
+  std::atomic<std::int64_t> answered_{0};
 
   // Rate-limited warnings (at most one per second each), with counts since the last report.
   runtime::RateLimited dropped_entries_;
@@ -104,6 +129,10 @@ class Agent {
   std::uint32_t pose_matched_ = 0;
   std::uint32_t connectivity_matched_ = 0;
   std::uint32_t command_matched_ = 0;
+
+  // Last: removed first on destruction, before the state their callbacks use.
+  std::optional<dds::DataAvailable> pose_listener_;
+  std::optional<dds::DataAvailable> connectivity_listener_;
 };
 
 }  // namespace swarm::agent

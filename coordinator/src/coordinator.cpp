@@ -44,7 +44,7 @@ Coordinator::Coordinator(runtime::Bus& bus, Scenario scenario, CoordinatorOption
                        static_cast<std::int64_t>(options.rival_wait_s * 1e9)),
       ready_(bus, {runtime::kRoleCoordinator, -1}),
       waitset_(bus.participant()) {
-  waitset_.attach(poses_.reader());
+  // The pose reader is the listener's (Run()), not the waitset's.
   waitset_.attach(run_end_.reader());
   waitset_.attach(guard_);
   if (stop_ != nullptr) waitset_.attach(stop_->guard());
@@ -61,7 +61,7 @@ bool Coordinator::Stopping() const {
   return stop_requested_.load() || (stop_ != nullptr && stop_->Requested());
 }
 
-bool Coordinator::CheckRivals() {
+bool Coordinator::CheckRivals(bool end_window) {
   if (!rivals_) return true;
   const std::vector<Rival> seen = rivals_->Current();
   for (const Rival& r : seen) {
@@ -73,7 +73,7 @@ bool Coordinator::CheckRivals() {
         r.identity.empty() ? "identity unknown" : r.identity, r.strength);
     return false;
   }
-  if (runtime::MonotonicNs() < rivals_until_ns_) return true;
+  if (!end_window || runtime::MonotonicNs() < rivals_until_ns_) return true;
   for (const Rival& r : seen) {
     standby_ = standby_ || r.strength > options_.strength;
     spdlog::info("{} coordinator ({}) with strength {}; this one has {}",
@@ -84,6 +84,24 @@ bool Coordinator::CheckRivals() {
   spdlog::info("rival check done: no other coordinator with strength {}", options_.strength);
   rivals_.reset();
   return true;
+}
+
+void Coordinator::OnPoses() {
+  const std::lock_guard lock(mu_);
+  if (refused_) return;
+  // A standby follows the primary's updates: one due at this frame's tick must be in first.
+  if (follower_)
+    follower_->Poll(live_, last_tick_ ? static_cast<std::int64_t>(*last_tick_) + 1 : 0);
+  poses_.Take(runtime::MonotonicNs(), [&](runtime::FrameReading&& f) {
+    if (refused_) return;
+    if (!CheckRivals(false)) {  // within the first rival_wait_s: before every sample published
+      refused_ = true;
+      guard_.trigger();
+      return;
+    }
+    ready_.Settle();
+    OnFrame(f);
+  });
 }
 
 void Coordinator::OnFrame(const runtime::FrameReading& frame) {
@@ -197,26 +215,35 @@ int Coordinator::Run() {
            std::to_string(stats_.shortened.load()) + " ticks, " +
            std::to_string(stats_.infeasible.load()) + " infeasible";
   };
+  pose_listener_.emplace(poses_.reader(), [this] { OnPoses(); });
+  pose_listener_->Drain();  // what arrived before the listener
+  const auto leave = [&](int code) {
+    pose_listener_.reset();  // waits for a frame in progress; mu_ is not held here
+    return code;
+  };
   for (;;) {
-    LogMatches();
-    if (!CheckRivals()) return runtime::kExitBadInput;
-    const std::int64_t now = runtime::MonotonicNs();
-    ready_.Poll(now, poses_.matched() > 0);
-    TakeUpdates();
-    poses_.Take(now, [&](runtime::FrameReading&& f) {
-      ready_.Settle();
-      OnFrame(f);
-    });
-    if (const auto end = run_end_.Poll()) {
-      spdlog::info("run {} at tick {}: exiting ({})", end->Describe(), end->tick, summary());
-      return runtime::kExitOk;
-    }
-    if (Stopping()) {
-      spdlog::info("stop requested: exiting ({})", summary());
-      return runtime::kExitOk;
+    {
+      const std::lock_guard lock(mu_);
+      LogMatches();
+      if (refused_ || !CheckRivals(true)) {
+        refused_ = true;
+        break;
+      }
+      ready_.Poll(runtime::MonotonicNs(), poses_.matched() > 0);
+      TakeUpdates();
+      if (const auto end = run_end_.Poll()) {
+        spdlog::info("run {} at tick {}: exiting ({})", end->Describe(), end->tick, summary());
+        break;
+      }
+      if (Stopping()) {
+        spdlog::info("stop requested: exiting ({})", summary());
+        break;
+      }
     }
     waitset_.wait(std::chrono::milliseconds(ready_.announced() ? 200 : 20));
+    pose_listener_->Rethrow();
   }
+  return leave(refused_ ? runtime::kExitBadInput : runtime::kExitOk);
 }
 
 }  // namespace swarm::coordinator

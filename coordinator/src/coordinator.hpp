@@ -18,6 +18,11 @@
 /// least `update_lead_ticks` after the newest frame, publishes it); a standby follows the
 /// primary's.
 ///
+/// Threads (docs/runtime.md, "Hot path"): frames are taken and Connectivity computed and written
+/// by a data-available listener on Cyclone's receive thread (one thread wake-up per frame
+/// instead of two); Run()'s thread handles the rest (rival check window, readiness, live
+/// updates, run end, stop). Both hold `mu_` for the state they share.
+///
 /// Pose reader depth: 1 in real time (the newest frame wins; a slow coordinator skips stale
 /// frames instead of computing terms nobody can use). In lockstep simworld publishes k+1 only
 /// after every command k, and agents answer only after Connectivity(k), so at most one frame
@@ -28,11 +33,13 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/core/schedule.hpp"
 #include "swarm/dds/entity.hpp"
+#include "swarm/dds/listener.hpp"
 #include "swarm/dds/pubsub.hpp"
 #include "swarm/dds/waitset.hpp"
 #include "swarm/runtime/bus.hpp"
@@ -93,8 +100,11 @@ class Coordinator {
  private:
   bool Stopping() const;
   /// False when a rival of the same strength is there (logged). Within the first rival_wait_s
-  /// only; afterwards logs the others once.
-  bool CheckRivals();
+  /// only; afterwards, if `end_window` (Run()'s thread: it deletes the discovery reader, which
+  /// the listener must not), logs the others once and stops looking.
+  bool CheckRivals(bool end_window);
+  /// The listener's work: takes the frames that arrived and answers each (OnFrame).
+  void OnPoses();
   void OnFrame(const runtime::FrameReading& frame);
   /// Counts and logs tick `tick`'s step factor (a warning, rate-limited, when infeasible).
   void CountStep(std::uint64_t tick, const StepScale& step);
@@ -103,6 +113,9 @@ class Coordinator {
   void TakeUpdates();
 
   runtime::Bus& bus_;
+  /// Guards the loop's state (every member from live_ on but the atomics, the guard and the
+  /// waitset) between the listener and Run()'s thread.
+  std::mutex mu_;
   Scenario scenario_;
   LiveScenario live_;  ///< scenario_ with the updates due by the last frame applied
   CoordinatorOptions options_;
@@ -133,6 +146,10 @@ class Coordinator {
   runtime::RateLimited infeasible_steps_;
   std::uint32_t pose_writers_ = 0;
   std::uint32_t connectivity_readers_ = 0;
+  bool refused_ = false;  ///< The listener saw a rival of the same strength: Run() exits 2.
+
+  // Last: removed first on destruction, before the state its callback uses.
+  std::optional<dds::DataAvailable> pose_listener_;
 };
 
 }  // namespace swarm::coordinator

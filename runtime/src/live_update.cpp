@@ -15,6 +15,13 @@ namespace {
 
 std::string Text(const char* s) { return s != nullptr ? s : ""; }
 
+/// Whether `reader` holds samples (its read condition is triggered): cheaper than a take on a
+/// reader that rarely has any.
+template <class T>
+bool HoldsSamples(const dds::Reader<T>& reader) {
+  return dds::Check(dds_triggered(reader.read_condition()), "dds_triggered") > 0;
+}
+
 /// What an update changes, for logs: "goals of 4 robots, gains".
 std::string Describe(const ScheduledUpdate& u) {
   std::string what;
@@ -55,6 +62,8 @@ UpdateFollower::UpdateFollower(Bus& bus, std::string who)
     : who_(std::move(who)), reader_(bus.update(), t::LatchedQos()) {}
 
 std::size_t UpdateFollower::Poll(LiveScenario& live, std::int64_t next_tick) {
+  // Updates are rare and the held ones change only when one arrives: look only then.
+  if (!HoldsSamples(reader_)) return 0;
   reader_.take([&](const swarm_msg_Update& w, const dds_sample_info_t&) {
     LiveUpdate u{w.sequence_number, w.tick, Text(w.request_id), Text(w.source), Text(w.yaml)};
     if (u.sequence <= added_.size()) return;  // a repeat (a second arbiter's, or re-sent)
@@ -105,6 +114,7 @@ UpdateArbiter::UpdateArbiter(Bus& bus)
       verdicts_(bus.update_status(), t::LatchedQos()) {}
 
 std::size_t UpdateArbiter::Poll(LiveScenario& live, std::int64_t next_tick) {
+  if (!HoldsSamples(requests_)) return 0;
   std::size_t answered = 0;
   requests_.take([&](const swarm_msg_UpdateRequest& w, const dds_sample_info_t&) {
     const std::string id = Text(w.request_id);

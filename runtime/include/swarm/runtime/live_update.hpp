@@ -64,7 +64,8 @@ class UpdateFollower {
   /// this process has not computed yet; an update for an earlier tick is applied from the next
   /// Advance() on, and counted and logged as late. An update this process's loader refuses (it
   /// cannot, unless a process runs a different scenario) is logged and counted, never applied.
-  /// Returns how many were added.
+  /// Returns how many were added. Takes from the reader only when it holds samples (its read
+  /// condition), so calling it on every tick costs one status check.
   std::size_t Poll(LiveScenario& live, std::int64_t next_tick);
 
   /// Every update added so far, in sequence order (their texts: the run's record).
@@ -92,7 +93,7 @@ class UpdateArbiter {
   explicit UpdateArbiter(Bus& bus);
 
   /// Answers the requests that arrived; `next_tick` as in UpdateFollower::Poll. Returns how
-  /// many were answered.
+  /// many were answered. Takes only when the request reader holds samples.
   std::size_t Poll(LiveScenario& live, std::int64_t next_tick);
   std::uint32_t accepted() const { return sequence_; }
   dds::Reader<swarm_msg_UpdateRequest>& reader() { return requests_; }
