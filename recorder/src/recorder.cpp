@@ -158,16 +158,16 @@ std::string TickGaps::Describe() const {
 }
 
 // ---------------------------------------------------------------------------------------------
-void CommandLag::OnFrame(std::uint64_t tick, std::int64_t received_ns) {
-  frame_ns_.emplace(tick, received_ns);
+void CommandLag::OnFrame(std::uint64_t tick, std::int64_t written_ns) {
+  frame_ns_.emplace(tick, written_ns);
   // Commands answer recent frames; 1000 ticks (10 s at 100 Hz) is far beyond any timeout.
   while (frame_ns_.size() > 1000) frame_ns_.erase(frame_ns_.begin());
 }
 
-void CommandLag::OnCommand(std::uint64_t tick, std::int64_t received_ns) {
+void CommandLag::OnCommand(std::uint64_t tick, std::int64_t written_ns) {
   const auto it = frame_ns_.find(tick);
   if (it == frame_ns_.end()) return;
-  lags_.Add(std::max<std::int64_t>(0, received_ns - it->second));
+  lags_.Add(std::max<std::int64_t>(0, written_ns - it->second));
 }
 
 CommandLag::Stats CommandLag::Summarize() const {
@@ -211,9 +211,11 @@ Recorder::Recorder(runtime::Bus& bus, const Scenario& scenario, const RecorderOp
       run_file_(options.out_dir / "run.mcap", scenario),
       summary_(rows_.live().current()),
       last_known_poses_(InitialState(scenario).poses) {
-  waitset_.attach(poses_.reader());
-  waitset_.attach(connectivity_reader_);
-  waitset_.attach(command_reader_);
+  // Not woken per sample (3.6-9.5 wake-ups a tick, on the CPUs the loop needs: docs/benchmarks.md,
+  // "Issue 15"): real time takes everything once a tick (Run()); lockstep wakes once per frame,
+  // which brings the commands of the tick before it (the world holds frame k + 1 until they are
+  // all in, and waits for the recorder only kRecorderWindow ticks behind).
+  if (options_.lockstep) waitset_.attach(poses_.reader());
   waitset_.attach(run_end_.reader());
   waitset_.attach(updates_.reader());
   waitset_.attach(stop_.guard());
@@ -257,7 +259,7 @@ void Recorder::TakeAll() {
     for (std::size_t k = 0; k < r.poses.size(); ++k)
       if (r.present[k]) last_known_poses_[k] = r.poses[k];
     rows_.AddFrame(r.tick, last_known_poses_);
-    lag_.OnFrame(r.tick, now_ns);
+    lag_.OnFrame(r.tick, SourceNs(info));
   });
   connectivity_reader_.take([&](const swarm_msg_Connectivity& w, const dds_sample_info_t& info) {
     run_file_.Connectivity(w, wall_ns, SourceNs(info));
@@ -278,7 +280,7 @@ void Recorder::TakeAll() {
       return;
     }
     rows_.AddCommand(*index, s.tick, *command);
-    lag_.OnCommand(s.tick, now_ns);
+    lag_.OnCommand(s.tick, SourceNs(info));
   });
   scenario_reader_.take([&](const swarm_msg_ScenarioDoc& d, const dds_sample_info_t& info) {
     run_file_.ScenarioDoc(d, wall_ns, SourceNs(info));
@@ -393,12 +395,27 @@ int Recorder::Run() {
   spdlog::info("recording '{}' ({} robots) to {}", scenario_.name, scenario_.robots.size(),
                options_.out_dir.string());
   std::optional<std::chrono::steady_clock::time_point> finish_by;
+  // Real time: one take a tick period (readers deep enough for kDeepHistory ticks).
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(options_.lockstep ? 0.0 : scenario_.TickPeriod()));
+  auto next_take = std::chrono::steady_clock::now();
   for (;;) {
     if (stop_.Requested()) {
       TakeAll();
       return Finish("stopped by signal");
     }
-    waitset_.wait(kWaitTimeout);
+    if (options_.lockstep) {
+      waitset_.wait(kWaitTimeout);  // the timeout: the last tick's commands come after its frame
+    } else {
+      // Run control, updates and stop signals still wake it at once, for a take of its own.
+      const auto now = std::chrono::steady_clock::now();
+      if (now < next_take) {
+        waitset_.wait(std::chrono::duration_cast<dds::Duration>(next_take - now));
+      }
+      const auto after = std::chrono::steady_clock::now();
+      if (after >= next_take) next_take += period;
+      if (next_take <= after) next_take = after + period;  // after a stall: no burst of takes
+    }
     LogMatches();
     ready_.Poll(runtime::MonotonicNs(), Matched());
     TakeAll();

@@ -132,17 +132,19 @@ class TickGaps {
   std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges_;
 };
 
-/// How late commands reach the recorder after their frame: for Command(K, k), the time from
-/// receiving PoseFrame(k) to receiving that command, both on the recorder's monotonic clock
-/// (so no clock across hosts is compared). It spans the coordinator's and agent K's work and
-/// two network paths; summary.json reports it as "command_lag_ms". Unit-testable (no DDS).
+/// How late commands follow their frame: for Command(K, k), the time from PoseFrame(k) being
+/// written to that command being written, by their DDS source timestamps (the writers' wall
+/// clocks). It spans two network paths and the coordinator's and agent K's work; summary.json
+/// reports it as "command_lag_ms". The recorder takes once a tick, so it cannot time arrivals
+/// itself; on one host both stamps come from one clock, across hosts the lag includes their
+/// offset. Unit-testable (no DDS).
 class CommandLag {
  public:
-  /// Frame `tick` received at `received_ns` (the first reception counts).
-  void OnFrame(std::uint64_t tick, std::int64_t received_ns);
-  /// A command for `tick` received at `received_ns`; ignored when its frame was never seen
-  /// here. A command that arrives before its frame counts as 0.
-  void OnCommand(std::uint64_t tick, std::int64_t received_ns);
+  /// Frame `tick` written at `written_ns` (the first one seen counts).
+  void OnFrame(std::uint64_t tick, std::int64_t written_ns);
+  /// A command for `tick` written at `written_ns`; ignored when its frame was never seen
+  /// here. A command stamped before its frame (clock offset) counts as 0.
+  void OnCommand(std::uint64_t tick, std::int64_t written_ns);
 
   struct Stats {
     std::size_t count = 0;

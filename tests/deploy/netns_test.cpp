@@ -327,7 +327,8 @@ TEST(MultiHost, RateLimitedLossyLinksStillComplete) {
       "robots stopped by the world (no command for 0.5 s, or none for a frame of the last "
       "0.5 s): %zu time(s)\n",
       LogTimes(world, ", stopping it").size());
-  // The recorder's summary: commands' lag after their frame, on the base's clock.
+  // The recorder's summary: commands' lag after their frame, by the writers' source timestamps
+  // (the namespaces share this host's clock).
   const auto& lag = summary["command_lag_ms"];
   std::printf(
       "recorder: command lag after its frame p50 %.2f ms, p99 %.2f ms, max %.2f ms "
