@@ -2,8 +2,8 @@
 // configuration, for comparison with the control-loop latency (bench/runtime_bench.sh,
 // docs/benchmarks.md "Distributed runtime").
 //
-//   swarm_bench_ddsping pong --domain D [--duration S]
-//   swarm_bench_ddsping ping --domain D [--rate HZ] [--duration S] [--out FILE]
+//   swarm_bench_ddsping pong --domain D [--duration S] [--mode waitset|listener]
+//   swarm_bench_ddsping ping --domain D [--rate HZ] [--duration S] [--out FILE] [--mode ...]
 //
 // Two processes, as the runtime's are. ping writes swarm_msg_Command{id 0, tick i} on
 // "bench/ping" at HZ (default 100, as the control loop), pong writes the same sample back on
@@ -12,21 +12,30 @@
 // in ns. Both topics use runtime::topics::CommandQos(1) (reliable, transient-local, keep-last 1),
 // the QoS of swarm/command; the participant uses swarm::dds::DefaultConfig() (CYCLONEDDS_URI
 // if set, else loopback only). pong exits when ping sends tick = UINT64_MAX, or after S
-// seconds (default 120).
+// seconds (default 120). --mode (default waitset): how each side receives. waitset: its own
+// thread waits in a WaitSet and takes (two wake-ups per hop); listener: a data-available
+// listener (swarm::dds::DataAvailable) on Cyclone's receive thread echoes (pong) or takes the
+// time of arrival (ping), as the coordinator and the agents take their samples (one wake-up per
+// hop), and as ddsperf's "listener" mode.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "swarm.h"
 #include "swarm/dds/dds.hpp"
+#include "swarm/dds/listener.hpp"
 #include "swarm/runtime/topics.hpp"
 
 namespace {
@@ -47,12 +56,13 @@ struct Args {
   double rate_hz = 100.0;
   double duration_s = -1.0;
   std::string out;
+  bool listener = false;  ///< --mode listener
 };
 
 int Usage() {
   std::fprintf(stderr,
                "usage: swarm_bench_ddsping ping|pong --domain D [--rate HZ] [--duration S] "
-               "[--out FILE]\n");
+               "[--out FILE] [--mode waitset|listener]\n");
   return 2;
 }
 
@@ -63,12 +73,10 @@ int Pong(const Args& a) {
   d::Reader<swarm_msg_Command> reader(ping_t, swarm::runtime::topics::CommandQos(1));
   d::Writer<swarm_msg_Command> writer(pong_t, swarm::runtime::topics::CommandQos(1));
   d::WaitSet ws(p);
-  ws.attach(reader, kTokenData);
   const auto until =
       Clock::now() + std::chrono::duration<double>(a.duration_s > 0 ? a.duration_s : 120.0);
-  bool stop = false;
-  while (!stop && Clock::now() < until) {
-    ws.wait(std::chrono::milliseconds(100));
+  std::atomic<bool> stop{false};
+  const auto echo = [&] {
     reader.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
       if (s.tick == kStopTick) {
         stop = true;
@@ -76,6 +84,20 @@ int Pong(const Args& a) {
       }
       writer.write(s);
     });
+  };
+  std::optional<d::DataAvailable> listener;
+  if (a.listener) {
+    listener.emplace(reader, echo);
+  } else {
+    ws.attach(reader, kTokenData);
+  }
+  while (!stop && Clock::now() < until) {
+    ws.wait(std::chrono::milliseconds(100));  // listener: only the stop and the timeout
+    if (listener) {
+      listener->Rethrow();
+    } else {
+      echo();
+    }
   }
   return 0;
 }
@@ -87,7 +109,26 @@ int Ping(const Args& a) {
   d::Writer<swarm_msg_Command> writer(ping_t, swarm::runtime::topics::CommandQos(1));
   d::Reader<swarm_msg_Command> reader(pong_t, swarm::runtime::topics::CommandQos(1));
   d::WaitSet ws(p);
-  ws.attach(reader, kTokenData);
+  // Listener: the echo's arrival is timed on the receive thread and handed over here.
+  std::mutex mu;
+  std::condition_variable arrived;
+  std::uint64_t expected = kStopTick;  // guarded by mu, as the two below
+  std::int64_t sent_ns = 0;
+  std::optional<std::int64_t> rtt_ns;
+  std::optional<d::DataAvailable> listener;
+  if (a.listener) {
+    listener.emplace(reader, [&] {
+      reader.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
+        const std::int64_t now = NowNs();
+        const std::lock_guard lock(mu);
+        if (s.tick != expected || rtt_ns) return;
+        rtt_ns = now - sent_ns;
+        arrived.notify_one();
+      });
+    });
+  } else {
+    ws.attach(reader, kTokenData);
+  }
   if (!writer.wait_for_subscriptions(1, std::chrono::seconds(10)) ||
       !reader.wait_for_publications(1, std::chrono::seconds(10))) {
     std::fprintf(stderr, "swarm_bench_ddsping: no pong matched within 10 s\n");
@@ -106,18 +147,33 @@ int Ping(const Args& a) {
     swarm_msg_Command c{};
     c.robot_id = 0;
     c.tick = i;
-    const std::int64_t t0 = NowNs();
-    writer.write(c);
-    bool got = false;
+    std::optional<std::int64_t> measured;
     const auto deadline = Clock::now() + std::chrono::seconds(1);
-    while (!got && Clock::now() < deadline) {
-      reader.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
-        if (s.tick == i) got = true;
-      });
-      if (!got) ws.wait(deadline - Clock::now());
+    if (listener) {
+      std::unique_lock lock(mu);
+      expected = i;
+      rtt_ns.reset();
+      sent_ns = NowNs();
+      lock.unlock();  // the echo may arrive (locally: be delivered) within write()
+      writer.write(c);
+      lock.lock();
+      arrived.wait_until(lock, deadline, [&] { return rtt_ns.has_value(); });
+      measured = rtt_ns;
+      listener->Rethrow();
+    } else {
+      const std::int64_t t0 = NowNs();
+      writer.write(c);
+      bool got = false;
+      while (!got && Clock::now() < deadline) {
+        reader.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
+          if (s.tick == i) got = true;
+        });
+        if (!got) ws.wait(deadline - Clock::now());
+      }
+      if (got) measured = NowNs() - t0;
     }
-    if (got) {
-      rtt.push_back(NowNs() - t0);
+    if (measured) {
+      rtt.push_back(*measured);
     } else {
       ++lost;
     }
@@ -178,6 +234,9 @@ int main(int argc, char** argv) {
       a.duration_s = std::atof(v);
     } else if (k == "--out") {
       a.out = v;
+    } else if (k == "--mode" &&
+               (std::strcmp(v, "listener") == 0 || std::strcmp(v, "waitset") == 0)) {
+      a.listener = std::strcmp(v, "listener") == 0;
     } else {
       return Usage();
     }

@@ -11,7 +11,10 @@
 #      runs at N = 4 and 32;
 #   4. every latency row as a ratio to ddsperf of the same run (issue 15): p50 / ddsperf p50 and
 #      p99 / ddsperf p99, against the listener and the waitset pong. Real-time rows use the
-#      ddsperf measured right after that case; lockstep rows the one measured at the start.
+#      ddsperf measured right after that case; lockstep rows the one measured at the start;
+#   5. right after each real-time case, beside ddsperf: swarm_bench_ddsping with nothing else of
+#      ours running, in waitset and (a build that has --mode) listener mode: our DDS layer's
+#      round trip against Cyclone's own tool under the same conditions.
 # Processes: simworld, coordinator, N agents; no recorder (except in `swarm run`). Every
 # process is started here, bounded in time, and stopped on exit (trap EXIT).
 #
@@ -22,7 +25,9 @@
 # (default 1; 0 skips the `swarm run --lockstep` row), DDS_TAG (a Cyclone discovery tag, default
 # none: keeps the run apart from other DDS users of the host), CYCLONE_EXTRA (Cyclone XML, e.g.
 # '<CycloneDDS><Domain><Internal>...</Internal></Domain></CycloneDDS>', merged after the loopback
-# file for every process of the run and for ddsperf alike; recorded in results.txt).
+# file for every process of the run and for ddsperf alike; recorded in results.txt), LOOPBACK_XML
+# (the loopback file; default deploy/cyclonedds-loopback.xml of this checkout: give another
+# checkout's to measure its binaries with the configuration they shipped with).
 # Before each case it waits (up to QUIET_WAIT s, default 120) until other processes use < 15 %
 # CPU, and records that figure. Needs jq; ddsperf (cyclonedds-tools) is optional (without it the
 # ratio columns are "-"). All DDS traffic is pinned to loopback.
@@ -115,6 +120,27 @@ ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: 
   echo "$med $worst"
 }
 
+# ddsping_after DOMAIN SECONDS DIR MODE: swarm_bench_ddsping ping/pong at 100 Hz with nothing else
+# of ours running (right after ddsperf, as its twin: our DDS layer against Cyclone's own tool);
+# MODE waitset or listener ("-" when this build's swarm_bench_ddsping has no --mode). Prints
+# p50 p99 in µs.
+ddsping_after() {
+  local dom=$1 secs=$2 dir=$3 mode=$4 pong how=()
+  if grep -qa -- '--mode waitset|listener' "$BIN/swarm_bench_ddsping"; then
+    how=(--mode "$mode")
+  elif [[ $mode != waitset ]]; then
+    echo "- -"
+    return
+  fi
+  spawn "$dir/pong-after-$mode.log" "$BIN/swarm_bench_ddsping" pong --domain "$dom" --duration $((secs + 20)) "${how[@]}"
+  pong=$LAST_PID
+  "$BIN/swarm_bench_ddsping" ping --domain "$dom" --rate 100 --duration "$secs" "${how[@]}" \
+    --out "$dir/ddsping-after-$mode.json" >"$dir/ping-after-$mode.log" 2>&1 || true
+  stop_pids "$pong"
+  PIDS=()
+  jq -r '"\(.p50 / 1000 | round) \(.p99 / 1000 | round)"' "$dir/ddsping-after-$mode.json" 2>/dev/null || echo "- -"
+}
+
 # ---- the benchmark -------------------------------------------------------------------------
 {
   echo "machine: $(lscpu | sed -n 's/^Model name:[[:space:]]*//p'), $(nproc) CPUs, $(uname -sr)"
@@ -132,6 +158,7 @@ echo "ddsperf at the start (others' CPU $busy_s %, load $(loadavg)): listener p5
   tee -a "$OUT/results.txt"
 
 RT_ROWS=()
+AFTER_ROWS=()
 RSS_ROWS=()
 RATIO_ROWS=()
 dom=$DOMAIN_BASE
@@ -175,6 +202,9 @@ for n in $RT_SIZES; do
   read -r dp50 dp99 dmax dcnt < <(jq -r '[.p50, .p99, .max, .count] | @tsv' "$dir/ddsping.json") || true
   read -r pp50 pp99 < <(ddsperf_baseline $((dom + 2)) 8 "$dir/ddsperf.log" listener) || true
   read -r pw50 pw99 < <(ddsperf_baseline $((dom + 2)) 8 "$dir/ddsperf-waitset.log" waitset) || true
+  read -r aw50 aw99 < <(ddsping_after $((dom + 2)) 8 "$dir" waitset) || true
+  read -r al50 al99 < <(ddsping_after $((dom + 2)) 8 "$dir" listener) || true
+  AFTER_ROWS+=("| $n | $pp50 / $pp99 µs | $al50 / $al99 µs | $(ratio "${al50}000" "$pp50") | $pw50 / $pw99 µs | $aw50 / $aw99 µs | $(ratio "${aw50}000" "$pw50") |")
   world_all=$(jq -r '"\(.count) ticks, p50 \(.p50/1000|floor) us, p99 \(.p99/1000|floor) us, max \(.max/1000|floor) us, first complete tick \(.first_complete_tick), missed \(.missed)"' "$dir/latency.json")
   RT_ROWS+=("| $n | $(us "$p50") µs | $(us "$p90") µs | $(us "$p99") µs | $(us "$max") µs | $cnt ($missed missed) | $(us "$dp50") / $(us "$dp99") / $(us "$dmax") µs ($dcnt) | $pp50 / $pp99 µs | $pw50 / $pw99 µs | $busy0 % / $busy1 % | $load0 → $load1 |")
   RATIO_ROWS+=("| real time N = $n: loop | $(ratio_cells "$p50" "$p99" "$pp50" "$pp99" "$pw50" "$pw99") | $load0 → $load1 |")
@@ -245,6 +275,11 @@ fi
   echo "| N | p50 | p90 | p99 | max | ticks | DDS round trip, same run: p50 / p99 / max (count) | ddsperf listener after the run: median per-s p50 / worst per-s p99 | ddsperf waitset, same | others' CPU before / after | load (1/5/15 min) before → after |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${RT_ROWS[@]}"
+  echo
+  echo "Right after each real-time run, nothing else of ours running: ddsperf and swarm_bench_ddsping (our DDS layer), 8 s each at 100 Hz, p50 / p99"
+  echo "| N (run before) | ddsperf listener | ddsping listener | ddsping / ddsperf listener p50 | ddsperf waitset | ddsping waitset | ddsping / ddsperf waitset p50 |"
+  echo "|---|---|---|---|---|---|---|"
+  printf '%s\n' "${AFTER_ROWS[@]}"
   echo
   echo "Lockstep throughput (processes directly, no recorder)"
   echo "| N | ticks | tick loop | ticks/s (loop) | wall incl. start-up | ticks/s (wall) | latency p50 / p99 | others' CPU before / after | load before → after |"
