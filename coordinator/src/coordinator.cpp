@@ -82,7 +82,9 @@ bool Coordinator::CheckRivals(bool end_window) {
                  options_.strength);
   }
   spdlog::info("rival check done: no other coordinator with strength {}", options_.strength);
-  rivals_.reset();
+  // Deleted by Run() once mu_ is released: dds_delete waits for the pose listener's call in
+  // progress, and that call waits for mu_ (a deadlock seen 1 run in 4 in lockstep).
+  retired_rivals_ = std::move(rivals_);
   return true;
 }
 
@@ -222,6 +224,7 @@ int Coordinator::Run() {
     return code;
   };
   for (;;) {
+    std::unique_ptr<RivalWatch> retired;  // destroyed after the lock (see CheckRivals)
     {
       const std::lock_guard lock(mu_);
       LogMatches();
@@ -229,6 +232,7 @@ int Coordinator::Run() {
         refused_ = true;
         break;
       }
+      retired = std::move(retired_rivals_);
       ready_.Poll(runtime::MonotonicNs(), poses_.matched() > 0);
       TakeUpdates();
       if (const auto end = run_end_.Poll()) {

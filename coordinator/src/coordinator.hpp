@@ -128,7 +128,8 @@ class Coordinator {
   runtime::PoseIntake poses_;
   runtime::RunEndWatch run_end_;
   dds::Writer<swarm_msg_Connectivity> writer_;
-  std::unique_ptr<RivalWatch> rivals_;  // null once the window is over
+  std::unique_ptr<RivalWatch> rivals_;          // null once the window is over
+  std::unique_ptr<RivalWatch> retired_rivals_;  // the window's watch, for Run() to delete unlocked
   std::int64_t rivals_until_ns_ = 0;
   runtime::ReadyAnnouncer ready_;
   dds::WaitSet waitset_;
