@@ -98,6 +98,9 @@ int RunSet(const SetOptions& o, const std::string& text, const std::string& sour
   request.yaml = const_cast<char*>(text.c_str());
   request.requested_tick = o.at_tick.value_or(0);
   writer.write(request);  // latched: a coordinator that matches later still gets it
+  std::fprintf(stderr,
+               "swarm set: request %s sent on domain %d; waiting up to %g s for the verdict\n",
+               id.c_str(), o.domain, o.timeout_s);
 
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(o.timeout_s));

@@ -43,7 +43,8 @@ Coordinator::Coordinator(runtime::Bus& bus, Scenario scenario, CoordinatorOption
       rivals_until_ns_(runtime::MonotonicNs() +
                        static_cast<std::int64_t>(options.rival_wait_s * 1e9)),
       ready_(bus, {runtime::kRoleCoordinator, -1}),
-      waitset_(bus.participant()) {
+      waitset_(bus.participant()),
+      arbiter_(std::make_unique<runtime::UpdateArbiter>(bus)) {
   // The pose reader is the listener's (Run()), not the waitset's.
   waitset_.attach(run_end_.reader());
   waitset_.attach(guard_);
@@ -84,7 +85,8 @@ bool Coordinator::CheckRivals(bool end_window) {
   spdlog::info("rival check done: no other coordinator with strength {}", options_.strength);
   // Deleted by Run() once mu_ is released: dds_delete waits for the pose listener's call in
   // progress, and that call waits for mu_ (a deadlock seen 1 run in 4 in lockstep).
-  retired_rivals_ = std::move(rivals_);
+  retired_.rivals = std::move(rivals_);
+  if (standby_) retired_.arbiter = std::move(arbiter_);
   return true;
 }
 
@@ -178,12 +180,13 @@ void Coordinator::CountStep(std::uint64_t tick, const StepScale& step) {
 
 void Coordinator::TakeUpdates() {
   if (rivals_) return;  // not yet known whether this one is the primary
-  if (!arbiter_ && !follower_) {
-    if (standby_) {
-      waitset_.attach(follower_.emplace(bus_, "standby coordinator").reader());
+  if (!updates_attached_) {
+    if (arbiter_) {
+      waitset_.attach(arbiter_->reader());
     } else {
-      waitset_.attach(arbiter_.emplace(bus_).reader());
+      waitset_.attach(follower_.emplace(bus_, "standby coordinator").reader());
     }
+    updates_attached_ = true;
   }
   const std::int64_t next = last_tick_ ? static_cast<std::int64_t>(*last_tick_) + 1 : 0;
   if (follower_) follower_->Poll(live_, next);
@@ -224,7 +227,7 @@ int Coordinator::Run() {
     return code;
   };
   for (;;) {
-    std::unique_ptr<RivalWatch> retired;  // destroyed after the lock (see CheckRivals)
+    Retired retired;  // destroyed after the lock (see CheckRivals)
     {
       const std::lock_guard lock(mu_);
       LogMatches();
@@ -232,9 +235,10 @@ int Coordinator::Run() {
         refused_ = true;
         break;
       }
-      retired = std::move(retired_rivals_);
-      ready_.Poll(runtime::MonotonicNs(), poses_.matched() > 0);
+      retired = std::move(retired_);
       TakeUpdates();
+      // Ready once the role is known and the queued requests are answered (see the header).
+      ready_.Poll(runtime::MonotonicNs(), poses_.matched() > 0 && !rivals_);
       if (const auto end = run_end_.Poll()) {
         spdlog::info("run {} at tick {}: exiting ({})", end->Describe(), end->tick, summary());
         break;

@@ -11,12 +11,15 @@
 /// For its first `rival_wait_s` (discovery takes a moment) it looks for other coordinators
 /// (rivals.hpp) before every sample it publishes: one of the same strength makes it refuse to
 /// run (exit 2); a weaker one is a standby, a stronger one makes this the standby (both logged).
-/// The look does not hold up the first frame: it costs one read of the discovery data.
+/// Each look costs one read of the discovery data.
 ///
 /// Live updates (`swarm set`, runtime/live_update.hpp): once the rival check is over, a
 /// coordinator that is not a standby arbitrates them (checks each request, gives it a tick at
 /// least `update_lead_ticks` after the newest frame, publishes it); a standby follows the
-/// primary's.
+/// primary's. The request reader exists from the start, and the coordinator says it is ready
+/// (runtime/ready.hpp) only after the window, once it has answered the requests queued by then:
+/// so `swarm set` before `swarm run` is applied at the tick it asked for, in lockstep too, and a
+/// run's start waits rival_wait_s.
 ///
 /// Threads (docs/runtime.md, "Hot path"): frames are taken and Connectivity computed and written
 /// by a data-available listener on Cyclone's receive thread (one thread wake-up per frame
@@ -128,15 +131,22 @@ class Coordinator {
   runtime::PoseIntake poses_;
   runtime::RunEndWatch run_end_;
   dds::Writer<swarm_msg_Connectivity> writer_;
-  std::unique_ptr<RivalWatch> rivals_;          // null once the window is over
-  std::unique_ptr<RivalWatch> retired_rivals_;  // the window's watch, for Run() to delete unlocked
+  std::unique_ptr<RivalWatch> rivals_;  // null once the window is over
   std::int64_t rivals_until_ns_ = 0;
   runtime::ReadyAnnouncer ready_;
   dds::WaitSet waitset_;
-  // Made once the rival check is over (requests and updates are latched until then): the
-  // primary's arbiter or a standby's follower.
-  std::optional<runtime::UpdateArbiter> arbiter_;
+  // The arbiter is made at the start, so requests queued before the run have arrived when the
+  // window ends; a standby drops it then and follows the primary's updates instead.
+  std::unique_ptr<runtime::UpdateArbiter> arbiter_;
   std::optional<runtime::UpdateFollower> follower_;
+  bool updates_attached_ = false;  ///< The arbiter's or follower's reader is in waitset_.
+  /// What the window's end drops (the discovery reader; a standby's arbiter), for Run() to
+  /// delete once mu_ is released (see CheckRivals).
+  struct Retired {
+    std::unique_ptr<RivalWatch> rivals;
+    std::unique_ptr<runtime::UpdateArbiter> arbiter;
+  };
+  Retired retired_;
 
   bool standby_ = false;                    ///< A stronger coordinator was seen by the rival check.
   std::optional<std::uint64_t> last_tick_;  ///< Of the newest complete frame.

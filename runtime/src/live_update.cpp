@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <tuple>
 
 #include "swarm/runtime/topics.hpp"
 #include "swarm/scenario/load.hpp"
@@ -115,38 +116,54 @@ UpdateArbiter::UpdateArbiter(Bus& bus)
 
 std::size_t UpdateArbiter::Poll(LiveScenario& live, std::int64_t next_tick) {
   if (!HoldsSamples(requests_)) return 0;
-  std::size_t answered = 0;
-  requests_.take([&](const swarm_msg_UpdateRequest& w, const dds_sample_info_t&) {
-    const std::string id = Text(w.request_id);
-    if (!answered_.insert(id).second) return;  // answered already
-    ++answered;
-    const UpdateAsk ask{Text(w.source), Text(w.yaml), w.requested_tick};
-    UpdateDecision d = DecideUpdate(live, ask, next_tick, sequence_ + 1);
-    swarm_msg_UpdateVerdict verdict{};
-    verdict.request_id = const_cast<char*>(id.c_str());
-    verdict.reason = const_cast<char*>(d.reason.c_str());
-    verdict.tick = -1;
-    if (d.update) {
-      ++sequence_;
-      verdict.accepted = true;
-      verdict.sequence_number = sequence_;
-      verdict.tick = d.update->tick;
-      swarm_msg_Update u{};
-      u.sequence_number = sequence_;
-      u.tick = d.update->tick;
-      u.request_id = verdict.request_id;
-      u.source = const_cast<char*>(ask.source.c_str());
-      u.yaml = const_cast<char*>(ask.yaml.c_str());
-      spdlog::info("update {} from {} ({}) accepted: applies from tick {}", sequence_, id,
-                   Describe(*d.update), d.update->tick);
-      live.Add(std::move(*d.update));
-      updates_.write(u);  // before the verdict: whoever hears "accepted" can find the update
-    } else {
-      spdlog::warn("update request {} refused: {}", id, d.reason);
+  struct Pending {
+    std::int64_t written_ns;
+    std::string id;
+    UpdateAsk ask;
+  };
+  std::vector<Pending> pending;
+  requests_.take([&](const swarm_msg_UpdateRequest& w, const dds_sample_info_t& info) {
+    std::string id = Text(w.request_id);
+    if (answered_.insert(id).second) {  // else answered already
+      pending.push_back({info.source_timestamp, std::move(id),
+                         UpdateAsk{Text(w.source), Text(w.yaml), w.requested_tick}});
     }
-    verdicts_.write(verdict);
   });
-  return answered;
+  // In the order they were made (a take returns them per instance): requests queued before a
+  // run get their sequence numbers as `swarm set` was called.
+  std::sort(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
+    return std::tie(a.written_ns, a.id) < std::tie(b.written_ns, b.id);
+  });
+  for (Pending& p : pending) Answer(live, p.id, p.ask, next_tick);
+  return pending.size();
+}
+
+void UpdateArbiter::Answer(LiveScenario& live, const std::string& id, const UpdateAsk& ask,
+                           std::int64_t next_tick) {
+  UpdateDecision d = DecideUpdate(live, ask, next_tick, sequence_ + 1);
+  swarm_msg_UpdateVerdict verdict{};
+  verdict.request_id = const_cast<char*>(id.c_str());
+  verdict.reason = const_cast<char*>(d.reason.c_str());
+  verdict.tick = -1;
+  if (d.update) {
+    ++sequence_;
+    verdict.accepted = true;
+    verdict.sequence_number = sequence_;
+    verdict.tick = d.update->tick;
+    swarm_msg_Update u{};
+    u.sequence_number = sequence_;
+    u.tick = d.update->tick;
+    u.request_id = verdict.request_id;
+    u.source = const_cast<char*>(ask.source.c_str());
+    u.yaml = const_cast<char*>(ask.yaml.c_str());
+    spdlog::info("update {} from {} ({}) accepted: applies from tick {}", sequence_, id,
+                 Describe(*d.update), d.update->tick);
+    live.Add(std::move(*d.update));
+    updates_.write(u);  // before the verdict: whoever hears "accepted" can find the update
+  } else {
+    spdlog::warn("update request {} refused: {}", id, d.reason);
+  }
+  verdicts_.write(verdict);
 }
 
 }  // namespace swarm::runtime

@@ -1,5 +1,5 @@
 // `swarm set` against a lockstep `swarm run` of experiment 2 (four unicycles, 60 s): the robots
-// reach the paper's square, then a bigger square and then a line commanded while the run goes,
+// reach the paper's square, then a bigger square and then a line, both queued before the run,
 // with connectivity kept at every tick; bad updates are refused with their reason and change
 // nothing; the run's record (summary.json, updates.yaml) has the two updates, and `swarm sim` of
 // the scenario with updates.yaml appended writes the same log.csv byte for byte, so every
@@ -33,58 +33,57 @@ constexpr int kDomain = 87;
 constexpr std::int64_t kSquareTick = 2500;  // 25 s: the paper's square is reached by 20 s
 constexpr std::int64_t kLineTick = 4000;    // 40 s
 
-std::string Set(const std::string& args) {
-  return Program("swarm") + " set --domain " + std::to_string(kDomain) + " --timeout 120 " + args;
-}
-
-TEST(LiveUpdate, FormationsCommandedDuringALockstepRunAreReachedAndReplayBySwarmSim) {
+TEST(LiveUpdate, FormationsQueuedForALockstepRunAreReachedAtTheirTicksAndReplayBySwarmSim) {
   const fs::path dir = fs::temp_directory_path() / ("swarm_live_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path scenario = testing::ShortScenario(dir, "experiment2", 60.0);
 
-  // The first request goes out before the run: it is latched until a coordinator answers. A
-  // bigger square, from a file, with a lower alpha_bar: its D is below the paper's 1, and by
+  // Every request is queued before the run (latched until a coordinator answers), one after the
+  // other: the coordinator answers them in that order before it says it is ready, so each gets
+  // the tick it asked for however fast the lockstep run goes (6000 ticks take about 2 s).
+  struct Queued {
+    fs::path log;
+    std::unique_ptr<Child> child;
+  };
+  const auto queue = [&](const std::string& name, std::vector<std::string> args) {
+    Queued q{dir / ("set-" + name + ".log"), nullptr};
+    args.insert(args.begin(),
+                {Program("swarm"), "set", "--domain", std::to_string(kDomain), "--timeout", "120"});
+    q.child = std::make_unique<Child>("swarm set " + name, args, q.log);
+    EXPECT_TRUE(testing::WaitForText(q.log, "swarm set: request ", 60s))
+        << testing::ReadText(q.log);
+    return q;
+  };
+  // A bigger square, from a file, with a lower alpha_bar: its D is below the paper's 1, and by
   // Remark 1 only a goal with D >= alpha_bar is reached exactly (sides < rho2 keep it connected).
   const fs::path square = dir / "square.yaml";
   std::ofstream(square) << "formation: {kind: square, side: 1.7}\ngains: {alpha_bar: 0.05}\n";
-  Child first("swarm set square",
-              {Program("swarm"), "set", "--domain", std::to_string(kDomain), "--timeout", "120",
-               "--at-tick", std::to_string(kSquareTick), "goals", square.string()},
-              dir / "set-square.log");
+  Queued first =
+      queue("square", {"--at-tick", std::to_string(kSquareTick), "goals", square.string()});
+  // Refused: radii out of order, an unknown robot. Nothing changes (checked by the replay).
+  Queued radii = queue("radii", {"gains", "rho1=3"});
+  const fs::path unknown = dir / "unknown.yaml";
+  std::ofstream(unknown) << "goals:\n  - {id: 9, goal: [0.0, 0.0]}\n";
+  Queued id = queue("unknown", {"goals", unknown.string()});
+  // A line, through the command's own flags.
+  Queued line = queue("line", {"--at-tick", std::to_string(kLineTick), "goals", "--formation",
+                               "line", "--spacing", "1.0"});
+
   Child run("swarm run",
             {Program("swarm"), "run", scenario.string(), "--out", (dir / "out").string(),
              "--lockstep", "--domain", std::to_string(kDomain)},
             dir / "run.log");
-  ASSERT_EQ(testing::WaitExit(first, 180s), 0) << testing::ReadText(dir / "set-square.log");
-  EXPECT_NE(testing::ReadText(dir / "set-square.log")
-                .find("accepted as update 1: applies from tick " + std::to_string(kSquareTick)),
-            std::string::npos)
-      << testing::ReadText(dir / "set-square.log");
-
-  // Refused: radii out of order, an unknown robot. Nothing changes (checked by the replay).
-  const auto radii = testing::RunCommand(Set("gains rho1=3"));
-  EXPECT_EQ(radii.exit_code, 2) << radii.output;
-  EXPECT_NE(radii.output.find("refused by the coordinator: swarm set gains:1:15: gains.rho1 = 3: "
-                              "must be smaller than rho2 (2.3)"),
-            std::string::npos)
-      << radii.output;
-  const fs::path unknown = dir / "unknown.yaml";
-  std::ofstream(unknown) << "goals:\n  - {id: 9, goal: [0.0, 0.0]}\n";
-  const auto id = testing::RunCommand(Set("goals " + unknown.string()));
-  EXPECT_EQ(id.exit_code, 2) << id.output;
-  EXPECT_NE(id.output.find(unknown.string() + ":2:10: goals[0].id = 9: no robot has this id"),
-            std::string::npos)
-      << id.output;
-
-  // A line, through the command's own flags.
-  const auto line = testing::RunCommand(
-      Set("--at-tick " + std::to_string(kLineTick) + " goals --formation line --spacing 1.0"));
-  ASSERT_EQ(line.exit_code, 0) << line.output;
-  EXPECT_NE(
-      line.output.find("accepted as update 2: applies from tick " + std::to_string(kLineTick)),
-      std::string::npos)
-      << line.output << " (did the run pass tick " << kLineTick << " already?)";
+  const auto verdict = [](Queued& q, int code, const std::string& text) {
+    EXPECT_EQ(testing::WaitExit(*q.child, 180s), code) << testing::ReadText(q.log);
+    EXPECT_NE(testing::ReadText(q.log).find(text), std::string::npos) << testing::ReadText(q.log);
+  };
+  verdict(first, 0, "accepted as update 1: applies from tick " + std::to_string(kSquareTick));
+  verdict(radii, 2,
+          "refused by the coordinator: swarm set gains:1:15: gains.rho1 = 3: must be smaller "
+          "than rho2 (2.3)");
+  verdict(id, 2, unknown.string() + ":2:10: goals[0].id = 9: no robot has this id");
+  verdict(line, 0, "accepted as update 2: applies from tick " + std::to_string(kLineTick));
 
   ASSERT_EQ(testing::WaitExit(run, 300s), 0) << testing::ReadText(dir / "run.log");
   const fs::path out = dir / "out";

@@ -234,5 +234,47 @@ TEST(LiveUpdate, TheArbiterAnswersEachRequestOnceAndPublishesAcceptedUpdates) {
   EXPECT_EQ(arbiter_live.Advance(40).robots[0].goal_m->x(), 4.0) << "the arbiter applies it too";
 }
 
+TEST(LiveUpdate, TheArbiterAnswersQueuedRequestsInTheOrderTheyWereWritten) {
+  Bus bus(kDomain);
+  dds::Reader<swarm_msg_UpdateVerdict> verdicts(bus.update_status(), topics::LatchedQos());
+  LiveScenario live(Three());
+  // Queued before the arbiter exists, as by `swarm set` before `swarm run`: one writer per
+  // request, the newest writer writing first, so the latched samples reach the arbiter in
+  // another order than they were written (per writer, as it matches them).
+  constexpr int kRequests = 8;
+  std::vector<dds::Writer<swarm_msg_UpdateRequest>> writers;
+  for (int i = 0; i < kRequests; ++i)
+    writers.emplace_back(bus.update_request(), topics::LatchedQos());
+  for (int i = 0; i < kRequests; ++i) {
+    const std::string id = "r" + std::to_string(i);
+    swarm_msg_UpdateRequest r{};
+    r.request_id = const_cast<char*>(id.c_str());
+    r.source = r.request_id;
+    r.yaml = const_cast<char*>("goals: [{id: 1, goal: [4.0, 0.0]}]");
+    r.requested_tick = 100;
+    writers[static_cast<std::size_t>(kRequests - 1 - i)].write(r);
+    std::this_thread::sleep_for(1ms);  // distinct source timestamps
+  }
+  UpdateArbiter arbiter(bus);
+  std::size_t answered = 0;
+  ASSERT_TRUE(Eventually([&] {
+    answered += arbiter.Poll(live, 40);
+    return answered == kRequests;
+  }));
+  std::map<std::string, swarm_msg_UpdateVerdict> seen;
+  ASSERT_TRUE(Eventually([&] {
+    verdicts.take([&](const swarm_msg_UpdateVerdict& v, const dds_sample_info_t&) {
+      seen[v.request_id] = v;
+    });
+    return seen.size() == kRequests;
+  }));
+  for (int i = 0; i < kRequests; ++i) {
+    const swarm_msg_UpdateVerdict& v = seen["r" + std::to_string(i)];
+    EXPECT_TRUE(v.accepted);
+    EXPECT_EQ(v.sequence_number, static_cast<std::uint32_t>(i + 1)) << "written " << i + 1 << "th";
+    EXPECT_EQ(v.tick, 100 + i) << "the requested tick, then each after the one before";
+  }
+}
+
 }  // namespace
 }  // namespace swarm::runtime

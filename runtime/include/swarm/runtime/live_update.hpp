@@ -92,13 +92,17 @@ class UpdateArbiter {
  public:
   explicit UpdateArbiter(Bus& bus);
 
-  /// Answers the requests that arrived; `next_tick` as in UpdateFollower::Poll. Returns how
-  /// many were answered. Takes only when the request reader holds samples.
+  /// Answers the requests that arrived, oldest first (by the time `swarm set` wrote them);
+  /// `next_tick` as in UpdateFollower::Poll. Returns how many were answered. Takes only when
+  /// the request reader holds samples.
   std::size_t Poll(LiveScenario& live, std::int64_t next_tick);
   std::uint32_t accepted() const { return sequence_; }
   dds::Reader<swarm_msg_UpdateRequest>& reader() { return requests_; }
 
  private:
+  void Answer(LiveScenario& live, const std::string& id, const UpdateAsk& ask,
+              std::int64_t next_tick);
+
   dds::Reader<swarm_msg_UpdateRequest> requests_;
   dds::Writer<swarm_msg_Update> updates_;
   dds::Writer<swarm_msg_UpdateVerdict> verdicts_;
