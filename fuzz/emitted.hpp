@@ -127,7 +127,9 @@ inline void CheckEmitted(const deploy::Deployment& d) {
           // differ in their ids, which the shadow keeps).
           bool matched = false;
           for (const deploy::ProcessSpec& p : d.hosts[h].run) {
+            // A unit with fewer words than p has extra arguments is another process's.
             matched |= plain->at(0) == shadow.bin_dir + "/" + deploy::ProgramName(p.kind) &&
+                       plain->size() >= p.args.size() &&
                        *words == detail::Expected(d, p, *plain, shadow_root, root);
           }
           FUZZ_CHECK(matched,
