@@ -2,8 +2,8 @@
 # Shared by the runtime benchmarks (bench/runtime_bench.sh, bench/tick_profile.sh); sourced, not
 # run. Needs REPO (the repository root). Sets CYCLONEDDS_URI (loopback only, plus DDS_TAG and
 # CYCLONE_EXTRA) and gives the process bookkeeping: spawn, stop_pids, cleanup (trap EXIT),
-# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, gen_scenario (needs BIN), and
-# bench_args.
+# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, gen_scenario (needs BIN), bench_args, and
+# the DDS floor: ddsperf_baseline (Cyclone's ddsperf) and ddsping_after (our DDS layer).
 
 # bench_args SCRIPT ARG: for -h/--help prints SCRIPT's header comment (up to `set -euo`) and
 # exits 0; for another option says so and exits 2; else sets BUILD (ARG, default REPO/build) and
@@ -122,4 +122,50 @@ now_s() { date +%s.%N; }
 # gains. `swarm scenario` writes it: anyone can make the same file.
 gen_scenario() {  # gen_scenario N DURATION FILE
   "$BIN/swarm" scenario grid "$1" --spacing 0.9 --goals scaled --duration "$2" -o "$3"
+}
+
+# ---- the DDS floor --------------------------------------------------------------------------
+ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: prints median of per-second p50, max per-second p99 (us)
+  local dom=$1 secs=$2 log=$3 how=${4:-listener} pong
+  if ! command -v ddsperf >/dev/null; then
+    echo "- -"
+    return
+  fi
+  spawn "$log.pong" timeout -k 2 $((secs + 15)) ddsperf -i "$dom" pong "$how"
+  pong=$LAST_PID
+  timeout -k 2 $((secs + 15)) ddsperf -i "$dom" -D "$secs" ping 100Hz "$how" >"$log" 2>&1 || true
+  stop_pids "$pong"
+  PIDS=()
+  # Lines: "... size 12 mean 130.8us min 97.0us 50% 125.3us 90% 152.0us 99% 273.8us max ... cnt 89"
+  local med worst
+  med=$(awk '/ 50% / { for (i = 1; i < NF; i++) if ($i == "50%") print $(i + 1) + 0 }' "$log" | sort -n |
+    awk '{ v[NR] = $1 } END { if (NR) printf "%.0f", v[int((NR + 1) / 2)]; else printf "-" }')
+  worst=$(awk '/ 99% / { for (i = 1; i < NF; i++) if ($i == "99%" && $(i + 1) + 0 > w) w = $(i + 1) + 0 }
+               END { if (w) printf "%.0f", w; else printf "-" }' "$log")
+  echo "$med $worst"
+}
+
+# ddsping_after DOMAIN SECONDS DIR MODE [QOS]: swarm_bench_ddsping ping/pong at 100 Hz with nothing
+# else of ours running (right after ddsperf, as its twin: our DDS layer against Cyclone's own
+# tool); MODE waitset or listener ("-" when this build's swarm_bench_ddsping has no --mode); QOS
+# one of its --qos names (default: command, the flag left out). Prints p50 p99 in µs. Needs BIN.
+ddsping_after() {
+  local dom=$1 secs=$2 dir=$3 mode=$4 qos=${5:-} pong how=() name=$4
+  if grep -qa -- '--mode waitset|listener' "$BIN/swarm_bench_ddsping"; then
+    how=(--mode "$mode")
+  elif [[ $mode != waitset ]]; then
+    echo "- -"
+    return
+  fi
+  if [[ -n $qos ]]; then
+    how+=(--qos "$qos")
+    name+=-$qos
+  fi
+  spawn "$dir/pong-after-$name.log" "$BIN/swarm_bench_ddsping" pong --domain "$dom" --duration $((secs + 20)) "${how[@]}"
+  pong=$LAST_PID
+  "$BIN/swarm_bench_ddsping" ping --domain "$dom" --rate 100 --duration "$secs" "${how[@]}" \
+    --out "$dir/ddsping-after-$name.json" >"$dir/ping-after-$name.log" 2>&1 || true
+  stop_pids "$pong"
+  PIDS=()
+  jq -r '"\(.p50 / 1000 | round) \(.p99 / 1000 | round)"' "$dir/ddsping-after-$name.json" 2>/dev/null || echo "- -"
 }

@@ -12,7 +12,11 @@
 // in ns. Both topics use runtime::topics::CommandQos(1) (reliable, transient-local, keep-last 1),
 // the QoS of swarm/command; the participant uses swarm::dds::DefaultConfig() (CYCLONEDDS_URI
 // if set, else loopback only). pong exits when ping sends tick = UINT64_MAX, or after S
-// seconds (default 120). --mode (default waitset): how each side receives. waitset: its own
+// seconds (default 120). --qos (default command) changes the QoS of both topics, to measure
+// what each choice costs when nothing is lost: command (as above), volatile (the same,
+// volatile durability), best-effort (best effort, volatile, keep-last 1), depth16 (as command
+// with keep-last 16: kTickWriterDepth, the lockstep writers' depth). --mode (default waitset):
+// how each side receives. waitset: its own
 // thread waits in a WaitSet and takes (two wake-ups per hop); listener: a data-available
 // listener (swarm::dds::DataAvailable) on Cyclone's receive thread echoes (pong) or takes the
 // time of arrival (ping), as the coordinator and the agents take their samples (one wake-up per
@@ -57,12 +61,24 @@ struct Args {
   double duration_s = -1.0;
   std::string out;
   bool listener = false;  ///< --mode listener
+  std::string qos = "command";
 };
 
+/// The QoS of --qos, or nullopt for an unknown name.
+std::optional<d::Qos> QosNamed(const std::string& name) {
+  namespace t = swarm::runtime::topics;
+  if (name == "command") return t::CommandQos(1);
+  if (name == "volatile") return d::Qos(t::CommandQos(1)).volatile_durability();
+  if (name == "best-effort") return d::Qos(t::CommandQos(1)).best_effort().volatile_durability();
+  if (name == "depth16") return t::CommandQos(t::kTickWriterDepth);
+  return std::nullopt;
+}
+
 int Usage() {
-  std::fprintf(stderr,
-               "usage: swarm_bench_ddsping ping|pong --domain D [--rate HZ] [--duration S] "
-               "[--out FILE] [--mode waitset|listener]\n");
+  std::fprintf(
+      stderr,
+      "usage: swarm_bench_ddsping ping|pong --domain D [--rate HZ] [--duration S] "
+      "[--out FILE] [--mode waitset|listener] [--qos command|volatile|best-effort|depth16]\n");
   return 2;
 }
 
@@ -70,8 +86,9 @@ int Pong(const Args& a) {
   d::Participant p(a.domain);
   d::Topic<swarm_msg_Command> ping_t(p, "bench/ping", &swarm_msg_Command_desc);
   d::Topic<swarm_msg_Command> pong_t(p, "bench/pong", &swarm_msg_Command_desc);
-  d::Reader<swarm_msg_Command> reader(ping_t, swarm::runtime::topics::CommandQos(1));
-  d::Writer<swarm_msg_Command> writer(pong_t, swarm::runtime::topics::CommandQos(1));
+  const d::Qos qos = *QosNamed(a.qos);
+  d::Reader<swarm_msg_Command> reader(ping_t, qos);
+  d::Writer<swarm_msg_Command> writer(pong_t, qos);
   d::WaitSet ws(p);
   const auto until =
       Clock::now() + std::chrono::duration<double>(a.duration_s > 0 ? a.duration_s : 120.0);
@@ -106,8 +123,9 @@ int Ping(const Args& a) {
   d::Participant p(a.domain);
   d::Topic<swarm_msg_Command> ping_t(p, "bench/ping", &swarm_msg_Command_desc);
   d::Topic<swarm_msg_Command> pong_t(p, "bench/pong", &swarm_msg_Command_desc);
-  d::Writer<swarm_msg_Command> writer(ping_t, swarm::runtime::topics::CommandQos(1));
-  d::Reader<swarm_msg_Command> reader(pong_t, swarm::runtime::topics::CommandQos(1));
+  const d::Qos qos = *QosNamed(a.qos);
+  d::Writer<swarm_msg_Command> writer(ping_t, qos);
+  d::Reader<swarm_msg_Command> reader(pong_t, qos);
   d::WaitSet ws(p);
   // Listener: the echo's arrival is timed on the receive thread and handed over here.
   std::mutex mu;
@@ -196,10 +214,11 @@ int Ping(const Args& a) {
   for (auto x : v) sum += static_cast<double>(x);
   char buf[400];
   std::snprintf(buf, sizeof buf,
-                "{\"what\": \"dds round trip\", \"rate_hz\": %g, \"unit\": \"ns\", \"count\": %zu, "
+                "{\"what\": \"dds round trip\", \"qos\": \"%s\", \"rate_hz\": %g, \"unit\": "
+                "\"ns\", \"count\": %zu, "
                 "\"lost\": %zu, \"p50\": %lld, \"p90\": %lld, \"p99\": %lld, \"max\": %lld, "
                 "\"min\": %lld, \"mean\": %.0f}\n",
-                a.rate_hz, v.size(), lost, static_cast<long long>(rank(0.5)),
+                a.qos.c_str(), a.rate_hz, v.size(), lost, static_cast<long long>(rank(0.5)),
                 static_cast<long long>(rank(0.9)), static_cast<long long>(rank(0.99)),
                 static_cast<long long>(v.empty() ? 0 : v.back()),
                 static_cast<long long>(v.empty() ? 0 : v.front()),
@@ -237,6 +256,8 @@ int main(int argc, char** argv) {
     } else if (k == "--mode" &&
                (std::strcmp(v, "listener") == 0 || std::strcmp(v, "waitset") == 0)) {
       a.listener = std::strcmp(v, "listener") == 0;
+    } else if (k == "--qos" && QosNamed(v)) {
+      a.qos = v;
     } else {
       return Usage();
     }

@@ -106,26 +106,6 @@ start_sampler() {  # start_sampler FILE name=pid...
   SAMPLER=$!
 }
 
-ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: prints median of per-second p50, max per-second p99 (us)
-  local dom=$1 secs=$2 log=$3 how=${4:-listener} pong
-  if ! command -v ddsperf >/dev/null; then
-    echo "- -"
-    return
-  fi
-  spawn "$log.pong" timeout -k 2 $((secs + 15)) ddsperf -i "$dom" pong "$how"
-  pong=$LAST_PID
-  timeout -k 2 $((secs + 15)) ddsperf -i "$dom" -D "$secs" ping 100Hz "$how" >"$log" 2>&1 || true
-  stop_pids "$pong"
-  PIDS=()
-  # Lines: "... size 12 mean 130.8us min 97.0us 50% 125.3us 90% 152.0us 99% 273.8us max ... cnt 89"
-  local med worst
-  med=$(awk '/ 50% / { for (i = 1; i < NF; i++) if ($i == "50%") print $(i + 1) + 0 }' "$log" | sort -n |
-    awk '{ v[NR] = $1 } END { if (NR) printf "%.0f", v[int((NR + 1) / 2)]; else printf "-" }')
-  worst=$(awk '/ 99% / { for (i = 1; i < NF; i++) if ($i == "99%" && $(i + 1) + 0 > w) w = $(i + 1) + 0 }
-               END { if (w) printf "%.0f", w; else printf "-" }' "$log")
-  echo "$med $worst"
-}
-
 # ---- secured runs (SECURE) -----------------------------------------------------------------
 SEC=()
 make_keys() {  # make_keys DIR: with SECURE, a keystore DIR/keys for DIR/scenario.yaml
@@ -151,27 +131,6 @@ ready_after() {
 # cpu_s TICKS: CPU clock ticks as seconds
 cpu_s() {
   awk -v c="$1" -v hz="$(getconf CLK_TCK)" 'BEGIN { printf "%.2f s", c / hz }'
-}
-
-# ddsping_after DOMAIN SECONDS DIR MODE: swarm_bench_ddsping ping/pong at 100 Hz with nothing else
-# of ours running (right after ddsperf, as its twin: our DDS layer against Cyclone's own tool);
-# MODE waitset or listener ("-" when this build's swarm_bench_ddsping has no --mode). Prints
-# p50 p99 in µs.
-ddsping_after() {
-  local dom=$1 secs=$2 dir=$3 mode=$4 pong how=()
-  if grep -qa -- '--mode waitset|listener' "$BIN/swarm_bench_ddsping"; then
-    how=(--mode "$mode")
-  elif [[ $mode != waitset ]]; then
-    echo "- -"
-    return
-  fi
-  spawn "$dir/pong-after-$mode.log" "$BIN/swarm_bench_ddsping" pong --domain "$dom" --duration $((secs + 20)) "${how[@]}"
-  pong=$LAST_PID
-  "$BIN/swarm_bench_ddsping" ping --domain "$dom" --rate 100 --duration "$secs" "${how[@]}" \
-    --out "$dir/ddsping-after-$mode.json" >"$dir/ping-after-$mode.log" 2>&1 || true
-  stop_pids "$pong"
-  PIDS=()
-  jq -r '"\(.p50 / 1000 | round) \(.p99 / 1000 | round)"' "$dir/ddsping-after-$mode.json" 2>/dev/null || echo "- -"
 }
 
 # ---- the benchmark -------------------------------------------------------------------------
