@@ -90,6 +90,9 @@ int Pong(const Args& a) {
   d::Reader<swarm_msg_Command> reader(ping_t, qos);
   d::Writer<swarm_msg_Command> writer(pong_t, qos);
   d::WaitSet ws(p);
+  // The listener's stop wakes this thread; a waitset with nothing attached would not block.
+  d::GuardCondition stopped(p);
+  ws.attach(stopped);
   const auto until =
       Clock::now() + std::chrono::duration<double>(a.duration_s > 0 ? a.duration_s : 120.0);
   std::atomic<bool> stop{false};
@@ -97,6 +100,7 @@ int Pong(const Args& a) {
     reader.take([&](const swarm_msg_Command& s, const dds_sample_info_t&) {
       if (s.tick == kStopTick) {
         stop = true;
+        stopped.trigger();
         return;
       }
       writer.write(s);
