@@ -40,7 +40,7 @@ bool LockstepStepper::WaitFor(const std::function<bool()>& done) {
     // swarm/ready stays attached (the recorder's progress comes on it), so every wake-up takes
     // it: a sample left unread (an agent's late re-announcement, the recorder's progress while
     // commands are awaited) keeps data-available set and turns each wait into a busy loop (seen:
-    // 4x the CPU and 0.6x the ticks/s at N = 16, docs/benchmarks.md, "Issue 10").
+    // 4x the CPU and 0.6x the ticks/s at N = 16, docs/refactor-figures.md, (e)).
     ready_.Take();
     if (done()) return true;
     if (c_.stopping()) return false;
