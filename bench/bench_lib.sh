@@ -125,7 +125,13 @@ gen_scenario() {  # gen_scenario N DURATION FILE
 }
 
 # ---- the DDS floor --------------------------------------------------------------------------
-ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: prints median of per-second p50, max per-second p99 (us)
+# ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: ddsperf ping/pong at 100 Hz; prints the
+# round trip in µs: twice the median of its per-second p50 and twice the worst per-second p99.
+# Twice, because ddsperf prints half the round trip: its ping records (now - the ping's source
+# timestamp) / 2 (update_roundtrip in src/tools/ddsperf/ddsperf.c of Cyclone DDS 0.10.2), a
+# one-way estimate, while every figure of ours is a whole round trip (docs/benchmarks.md,
+# "Issue 15, part 3").
+ddsperf_baseline() {
   local dom=$1 secs=$2 log=$3 how=${4:-listener} pong
   if ! command -v ddsperf >/dev/null; then
     echo "- -"
@@ -139,9 +145,9 @@ ddsperf_baseline() {  # ddsperf_baseline DOMAIN SECONDS LOG [waitset|listener]: 
   # Lines: "... size 12 mean 130.8us min 97.0us 50% 125.3us 90% 152.0us 99% 273.8us max ... cnt 89"
   local med worst
   med=$(awk '/ 50% / { for (i = 1; i < NF; i++) if ($i == "50%") print $(i + 1) + 0 }' "$log" | sort -n |
-    awk '{ v[NR] = $1 } END { if (NR) printf "%.0f", v[int((NR + 1) / 2)]; else printf "-" }')
+    awk '{ v[NR] = $1 } END { if (NR) printf "%.0f", 2 * v[int((NR + 1) / 2)]; else printf "-" }')
   worst=$(awk '/ 99% / { for (i = 1; i < NF; i++) if ($i == "99%" && $(i + 1) + 0 > w) w = $(i + 1) + 0 }
-               END { if (w) printf "%.0f", w; else printf "-" }' "$log")
+               END { if (w) printf "%.0f", 2 * w; else printf "-" }' "$log")
   echo "$med $worst"
 }
 

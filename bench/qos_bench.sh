@@ -10,7 +10,8 @@
 # Env: OUT (work directory, default a new /tmp/swarm-qos-bench.*), ROUNDS (3), SECONDS_EACH (8),
 # MODES ("listener waitset"), QOS ("command volatile best-effort depth16"), DOMAIN (70),
 # DDS_TAG and CYCLONE_EXTRA (bench_lib.sh; e.g. shared memory). Writes OUT/results.md: a table
-# of p50 / p99 (µs) and p50 as a ratio to ddsperf's of the same round and mode.
+# of p50 / p99 (µs) and p50 as a ratio to ddsperf's round trip of the same round and mode
+# (twice what ddsperf prints: bench_lib.sh, ddsperf_baseline).
 set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -38,7 +39,7 @@ ratio() {  # ratio US US: "12.3×", or "-" when either is missing
   echo "machine: $(lscpu | sed -n 's/^Model name:[[:space:]]*//p'), $(nproc) CPUs, $(uname -sr)"
   echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)   CYCLONEDDS_URI: $CYCLONEDDS_URI"
   echo
-  echo "| round | mode | QoS | p50 / p99 µs | / ddsperf p50 | ddsperf p50 / p99 µs | others' CPU before / after | load before → after |"
+  echo "| round | mode | QoS | p50 / p99 µs | / ddsperf round trip p50 | ddsperf round trip p50 / p99 µs | others' CPU before / after | load before → after |"
   echo "|---|---|---|---|---|---|---|---|"
 } | tee "$OUT/results.md"
 read -r -a qos_list <<<"$QOS"

@@ -147,7 +147,7 @@ mkdir -p "$OUT/floor"
 busy_s=$(wait_quiet)
 read -r sp50 sp99 < <(ddsperf_baseline $((DOMAIN_BASE + 9)) 8 "$OUT/floor/ddsperf.log" listener) || true
 read -r sw50 sw99 < <(ddsperf_baseline $((DOMAIN_BASE + 9)) 8 "$OUT/floor/ddsperf-waitset.log" waitset) || true
-echo "ddsperf at the start (others' CPU $busy_s %, load $(loadavg)): listener p50 / p99 $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs" |
+echo "ddsperf at the start (others' CPU $busy_s %, load $(loadavg)): round trip, listener p50 / p99 $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs" |
   tee -a "$OUT/results.txt"
 
 RT_ROWS=()
@@ -280,7 +280,7 @@ fi
 {
   echo
   echo "Control-loop latency, real time (100 Hz, $RT_SECONDS s, ticks after the first 2 s; no recorder)"
-  echo "| N | p50 | p90 | p99 | max | ticks | DDS round trip, same run: p50 / p99 / max (count) | ddsperf listener after the run: median per-s p50 / worst per-s p99 | ddsperf waitset, same | others' CPU before / after | load (1/5/15 min) before → after |"
+  echo "| N | p50 | p90 | p99 | max | ticks | DDS round trip, same run: p50 / p99 / max (count) | ddsperf listener round trip after the run: 2 × median per-s p50 / 2 × worst per-s p99 | ddsperf waitset, same | others' CPU before / after | load (1/5/15 min) before → after |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
   printf '%s\n' "${RT_ROWS[@]}"
   echo
@@ -306,11 +306,11 @@ fi
   echo "|---|---|---|---|---|---|---|"
   printf '%s\n' "${CPU_ROWS[@]}"
   echo
-  echo "Latency as a ratio to ddsperf of the same run (ddsperf: median per-s p50, worst per-s p99)"
+  echo "Latency as a ratio to ddsperf's round trip in the same run (2 × its printed median per-s p50, 2 × its worst per-s p99: ddsperf prints half the round trip)"
   echo "| row | p50 / ddsperf listener p50 | p99 / listener p99 | p50 / ddsperf waitset p50 | p99 / waitset p99 | load before → after |"
   echo "|---|---|---|---|---|---|"
   printf '%s\n' "${RATIO_ROWS[@]}"
-  echo "ddsperf at the start: listener $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs (p50 / p99)"
+  echo "ddsperf round trip at the start: listener $sp50 / $sp99 µs, waitset $sw50 / $sw99 µs (p50 / p99)"
   echo
   echo "load at end: $(loadavg)"
 } | tee -a "$OUT/results.txt"
