@@ -473,15 +473,28 @@ struct Seen {
   }
 };
 
+/// A command writer and reader on one participant, a topic of their own, the lockstep depth.
+struct CommandPair {
+  explicit CommandPair(dds_domainid_t domain)
+      : participant(MakeParticipant(domain)),
+        topic(participant, Unique(topics::kCommand), &swarm_msg_Command_desc,
+              topics::CommandQos(1)),
+        writer(topic, topics::CommandQos(topics::kTickWriterDepth)),
+        reader(topic, topics::CommandQos(topics::kTickWriterDepth)) {}
+  Participant participant;
+  Topic<swarm_msg_Command> topic;
+  Writer<swarm_msg_Command> writer;
+  Reader<swarm_msg_Command> reader;
+};
+
 // Domain 112.
 // The writer is in this process, so Cyclone delivers on the writing thread here; across
 // processes it is the receive thread (bench/tick_profile.sh counts its wake-ups).
 TEST(DdsTest, DataAvailableTakesEachArrivalUntilDestroyed) {
-  const Participant p = MakeParticipant(112);
-  const Topic<swarm_msg_Command> topic(p, Unique(topics::kCommand), &swarm_msg_Command_desc,
-                                       topics::CommandQos(1));
-  Writer<swarm_msg_Command> writer(topic, topics::CommandQos(topics::kTickWriterDepth));
-  Reader<swarm_msg_Command> reader(topic, topics::CommandQos(topics::kTickWriterDepth));
+  CommandPair pair(112);
+  const Participant& p = pair.participant;
+  Writer<swarm_msg_Command>& writer = pair.writer;
+  Reader<swarm_msg_Command>& reader = pair.reader;
   ASSERT_TRUE(writer.wait_for_subscriptions(1, kMatchTimeout));
   // One sample before the listener: it does not call the callback, Drain() does.
   writer.write(swarm_msg_Command{1, 0, 0, 0, 0, 0});
@@ -522,11 +535,9 @@ TEST(DdsTest, DataAvailableTakesEachArrivalUntilDestroyed) {
 
 // Domain 113.
 TEST(DdsTest, DataAvailableKeepsTheCallbacksExceptionForItsOwner) {
-  const Participant p = MakeParticipant(113);
-  const Topic<swarm_msg_Command> topic(p, Unique(topics::kCommand), &swarm_msg_Command_desc,
-                                       topics::CommandQos(1));
-  Writer<swarm_msg_Command> writer(topic, topics::CommandQos(topics::kTickWriterDepth));
-  Reader<swarm_msg_Command> reader(topic, topics::CommandQos(topics::kTickWriterDepth));
+  CommandPair pair(113);
+  Writer<swarm_msg_Command>& writer = pair.writer;
+  Reader<swarm_msg_Command>& reader = pair.reader;
   ASSERT_TRUE(writer.wait_for_subscriptions(1, kMatchTimeout));
   g_logged = 0;
   SetLogSink(&CountingSink);
