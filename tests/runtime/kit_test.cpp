@@ -99,9 +99,10 @@ TEST(Wire, PosesOutsideTheArenaAreDroppedLikeNonFiniteOnes) {
   EXPECT_TRUE(ReadPoseFrame(s, IdIndex(s), f).present[1]);
 }
 
-/// Two robots 1 m apart: connected, one edge.
+/// Two robots 1 m apart: connected, one edge, in transition (rho1 < 1 m < rho2).
 Scenario TwoRobots() {
   Scenario s;
+  s.controller.bump = {0.8, 2.3};  // the defaults (0, 0) break the bump's invariant
   s.robots.push_back(RobotSpec{1, {0.0, 0.0, 0.0}, {}, {}});
   s.robots.push_back(RobotSpec{2, {1.0, 0.0, 0.0}, {}, {}});
   return s;
