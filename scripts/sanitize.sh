@@ -50,7 +50,7 @@ for kind in "${kinds[@]}"; do
   # log_path: each process writes its reports to its own file there (PREFIX.PID).
   export ASAN_OPTIONS="log_path=$reports/asan:detect_leaks=1:abort_on_error=1"
   export UBSAN_OPTIONS="log_path=$reports/ubsan:print_stacktrace=1:halt_on_error=1"
-  export TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=1:second_deadlock_stack=1"
+  export TSAN_OPTIONS="log_path=$reports/tsan:halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
   rc=0
   (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 900 "${tests[@]}" \
      ${SWARM_CTEST_ARGS:-}) || rc=$?
