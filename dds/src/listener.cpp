@@ -17,6 +17,7 @@ struct ListenerDeleter {
 
 DataAvailable::DataAvailable(dds_entity_t reader, std::function<void()> callback)
     : reader_(reader), callback_(std::move(callback)) {
+  calls_.store(0, std::memory_order_release);  // everything above, before the first call
   // dds_set_listener copies the callbacks, so the listener object lives only for this call.
   const std::unique_ptr<dds_listener_t, ListenerDeleter> listener(dds_create_listener(this));
   dds_lset_data_available(listener.get(), &DataAvailable::OnDataAvailable);
@@ -31,6 +32,7 @@ DataAvailable::~DataAvailable() {
                             ", null) failed: " + dds_strretcode(-rc);
     LogFailure(msg.c_str());
   }
+  calls_.load(std::memory_order_acquire);  // the last call, before what the owner destroys next
 }
 
 void DataAvailable::OnDataAvailable(dds_entity_t, void* self) {
@@ -38,6 +40,7 @@ void DataAvailable::OnDataAvailable(dds_entity_t, void* self) {
 }
 
 void DataAvailable::Invoke() noexcept {
+  calls_.load(std::memory_order_acquire);
   try {
     callback_();
   } catch (const std::exception& e) {
@@ -45,6 +48,7 @@ void DataAvailable::Invoke() noexcept {
   } catch (...) {
     Keep("unknown exception");
   }
+  calls_.fetch_add(1, std::memory_order_release);
 }
 
 void DataAvailable::Keep(const char* what) noexcept {

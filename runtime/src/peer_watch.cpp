@@ -48,26 +48,19 @@ std::string PeerIdentity(const std::string& process_name, int argc, char** argv)
 
 PeerWatch::PeerWatch(const dds::Participant& participant) {
   dds::Check(dds_get_guid(participant.handle(), &self_), "dds_get_guid");
-  dds_listener_t* listener = dds_create_listener(this);
-  dds_lset_data_available(listener, &PeerWatch::OnData);
   const dds::Qos qos = dds::Qos().reliable().keep_last(1);
   reader_ = dds::Entity(dds_create_reader(participant.handle(), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
-                                          qos.get(), listener),
+                                          qos.get(), nullptr),
                         "dds_create_reader", "DCPSParticipant");
-  dds_delete_listener(listener);
-  Drain(reader_.handle());  // peers discovered before the listener was attached
+  listener_.emplace(reader_, [this] { Drain(); });
+  listener_->Drain();  // peers discovered before the listener was attached
 }
 
-PeerWatch::~PeerWatch() {
-  // Detach first so no callback runs into a half-destroyed object.
-  if (reader_) dds_set_listener(reader_.handle(), nullptr);
-}
+// The listener goes first (declared last), so no callback runs into a half-destroyed object.
+PeerWatch::~PeerWatch() = default;
 
-void PeerWatch::OnData(dds_entity_t reader, void* self) {
-  static_cast<PeerWatch*>(self)->Drain(reader);
-}
-
-void PeerWatch::Drain(dds_entity_t reader) {
+void PeerWatch::Drain() {
+  const dds_entity_t reader = reader_.handle();
   constexpr int kMax = 16;
   void* samples[kMax] = {};
   dds_sample_info_t infos[kMax];

@@ -10,10 +10,13 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
 
+#include "swarm/dds/entity.hpp"
 #include "swarm/dds/pubsub.hpp"
 
 namespace swarm::dds {
@@ -37,6 +40,9 @@ class DataAvailable {
   template <class T>
   DataAvailable(const Reader<T>& reader, std::function<void()> callback)
       : DataAvailable(reader.handle(), std::move(callback)) {}
+  /// For an untyped reader (a built-in topic's, e.g. DCPSParticipant).
+  DataAvailable(const Entity& reader, std::function<void()> callback)
+      : DataAvailable(reader.handle(), std::move(callback)) {}
   ~DataAvailable();
   DataAvailable(const DataAvailable&) = delete;
   DataAvailable& operator=(const DataAvailable&) = delete;
@@ -56,6 +62,11 @@ class DataAvailable {
 
   dds_entity_t reader_;
   std::function<void()> callback_;
+  /// Orders, for ThreadSanitizer, what Cyclone's own locks already order but TSan cannot see
+  /// in Debian's uninstrumented libddsc (scripts/tsan.supp): construction before the first
+  /// call, each call before the next (on whichever Cyclone thread), the last call before
+  /// destruction. Released at the end of each call, acquired at the start and in the destructor.
+  std::atomic<std::uint64_t> calls_{0};
   mutable std::mutex failure_mu_;
   std::exception_ptr failure_;  // guarded by failure_mu_
 };

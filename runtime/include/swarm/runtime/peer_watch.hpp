@@ -8,10 +8,12 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "swarm/dds/dds.hpp"
+#include "swarm/dds/listener.hpp"
 
 namespace swarm::runtime {
 
@@ -46,8 +48,7 @@ class PeerWatch {
   std::string IdentityOf(const dds_guid_t& participant) const;
 
  private:
-  static void OnData(dds_entity_t reader, void* self);
-  void Drain(dds_entity_t reader);
+  void Drain();
   void Record(std::int64_t now, bool joined, const std::string& who);  // mutex_ held
 
   dds_guid_t self_{};
@@ -56,6 +57,7 @@ class PeerWatch {
   std::deque<Event> events_;                    // the newest kKeptEvents
   std::uint64_t total_events_ = 0;
   dds::Entity reader_;
+  std::optional<dds::DataAvailable> listener_;  // last: removed before the rest is destroyed
 };
 
 }  // namespace swarm::runtime
