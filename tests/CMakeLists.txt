@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# DDS isolation: every test executable runs with its own Cyclone discovery tag (participants
-# with different tags never meet), made of its name and this build directory. So suites that
-# share domain ids, and two builds testing side by side on one host, never see each other's
-# participants; each test inside one executable still uses its own domain id. Loopback only.
+# DDS isolation: every test runs with its own Cyclone discovery tag (participants with
+# different tags never meet), made of its executable's name and this build directory, and in
+# GoogleTest executables the TEST's name too (support/dds_isolation.cpp). So tests that share a
+# domain id, and two builds testing side by side on one host, never see each other's
+# participants. Loopback only.
 string(SHA1 _swarm_build_hash "${CMAKE_BINARY_DIR}")
 string(SUBSTRING "${_swarm_build_hash}" 0 8 _swarm_build_hash)
 function(swarm_test_dds_env out name)
@@ -23,7 +24,7 @@ function(swarm_add_gtest name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/dds_isolation.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   # Shared helpers: #include "support/child.hpp" (running programs alongside the test; link
   # swarm::launch) and "support/process.hpp" (run a command to completion).

@@ -571,5 +571,14 @@ TEST(DdsTest, DataAvailableKeepsTheCallbacksExceptionForItsOwner) {
   SetLogSink(nullptr);
 }
 
+// ctest runs this executable's TESTs side by side; support/dds_isolation.cpp puts each TEST's
+// name into the discovery tag, so two TESTs on one domain id never meet.
+TEST(DdsTestIsolation, EachTestsDiscoveryTagNamesTheTest) {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri == nullptr) GTEST_SKIP() << "CYCLONEDDS_URI is unset: not run by ctest";
+  const std::string tag_end = ".DdsTestIsolation.EachTestsDiscoveryTagNamesTheTest</Tag>";
+  EXPECT_NE(std::string(uri).find(tag_end), std::string::npos) << uri;
+}
+
 }  // namespace
 }  // namespace swarm::dds
