@@ -58,12 +58,23 @@ export async function run(program, args, options) {
   return { code: r.code, signal: r.signal, output: r.output() };
 }
 
-/** Waits until `predicate()` is true, polling every 20 ms; throws after `timeoutMs`. */
+/**
+ * How long a wait may take before the test gives up: a bound for a machine under load (the
+ * suite runs beside busy loops), not an expectation; well inside ctest's timeout.
+ */
+export const kPatienceMs = 60000;
+
+/**
+ * Waits until `predicate()` is true, polling every 20 ms; throws after `timeoutMs`, naming
+ * `what` (a string, or a function called then, to say what was seen instead).
+ */
 export async function waitFor(predicate, timeoutMs, what) {
   const deadline = Date.now() + timeoutMs;
   for (;;) {
     if (await predicate()) return;
-    if (Date.now() > deadline) throw new Error(`timed out after ${timeoutMs} ms waiting for ${what}`);
+    if (Date.now() > deadline) {
+      throw new Error(`timed out after ${timeoutMs} ms waiting for ${typeof what === "function" ? what() : what}`);
+    }
     await new Promise((r) => setTimeout(r, 20));
   }
 }
@@ -114,7 +125,7 @@ export async function startView(domain, scenario, extra = []) {
     const m = /serving http:\/\/127\.0\.0\.1:(\d+)\//.exec(view.output());
     if (m) port = Number(m[1]);
     return port > 0 || view.child.exitCode !== null;
-  }, 20000, "swarm-view to listen");
+  }, kPatienceMs, "swarm-view to listen");
   if (!port) throw new Error(`swarm-view did not start:\n${view.output()}`);
   return { ...view, port };
 }

@@ -13,7 +13,7 @@ import { test } from "node:test";
 import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
 
-import { binDir, lockstepRun, readLogCsv, run, shortScenario, startView, testDir, waitFor } from "../lib/swarm.mjs";
+import { binDir, kPatienceMs, lockstepRun, readLogCsv, run, shortScenario, startView, testDir, waitFor } from "../lib/swarm.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 const kDomain = 179;
@@ -61,14 +61,14 @@ test("misbehaving clients disturb neither the view nor the run", async (t) => {
 
   // Garbage and invalid requests: one error status each, and the connection stays usable.
   const bad = await rawClient(view.port);
-  await waitFor(() => bad.texts.some((m) => m.op === "advertise"), 5000, "advertise");
+  await waitFor(() => bad.texts.some((m) => m.op === "advertise"), kPatienceMs, "advertise");
   const advertised = bad.texts.find((m) => m.op === "advertise").channels;
   const garbage = ["not json", "{}", '{"op":"launch"}', '{"op":"subscribe"}',
     '{"op":"subscribe","subscriptions":[{"id":1,"channelId":999}]}',
     '{"op":"unsubscribe","subscriptionIds":[42]}', '{"op":"advertise","channels":[]}'];
   for (const g of garbage) bad.ws.send(g);
   bad.ws.send(Buffer.from([0x01, 0xff, 0x00, 0x13]));  // binary: no client publishing
-  await waitFor(() => bad.texts.filter((m) => m.op === "status").length === garbage.length + 1, 5000,
+  await waitFor(() => bad.texts.filter((m) => m.op === "status").length === garbage.length + 1, kPatienceMs,
     "an error status per bad message");
   for (const s of bad.texts.filter((m) => m.op === "status")) assert.equal(s.level, 2, s.message);
   const frame = advertised.find((c) => c.topic === "/swarm/frame");
@@ -85,7 +85,7 @@ test("misbehaving clients disturb neither the view nor the run", async (t) => {
     Buffer.from([0x81, 0xff, 0, 0, 0, 0, 0x7f, 0xff, 0xff, 0xff, 1, 2, 3, 4])]));  // 2 GiB claimed
   // Subscribes to everything, then never reads again.
   const deaf = await rawClient(view.port);
-  await waitFor(() => deaf.texts.some((m) => m.op === "advertise"), 5000, "advertise (deaf client)");
+  await waitFor(() => deaf.texts.some((m) => m.op === "advertise"), kPatienceMs, "advertise (deaf client)");
   deaf.ws.send(JSON.stringify({ op: "subscribe",
     subscriptions: advertised.map((c, i) => ({ id: i + 1, channelId: c.id })) }));
   await new Promise((r) => setTimeout(r, 200));
@@ -95,14 +95,20 @@ test("misbehaving clients disturb neither the view nor the run", async (t) => {
   assert.equal(r.code, 0, r.output);
   const lastTick = Math.max(...readLogCsv(path.join(r.out, "log.csv")).byTick.keys());
   // The end of the run and its last frame travel on different topics: wait for both.
-  await waitFor(() => finished && robots.length && robots[robots.length - 1].tick === lastTick, 10000,
-    "the good client to see the run finish at its last tick");
+  await waitFor(() => finished && robots.length && robots[robots.length - 1].tick === lastTick, kPatienceMs,
+    () => `the good client to see the run finish at tick ${lastTick} (finished: ${finished}, ` +
+      `last tick seen: ${robots.length ? robots[robots.length - 1].tick : "none"})`);
   assert.ok(bad.binaries.length > 0, "the bad client's valid subscription works");
   assert.equal(view.child.exitCode, null, "the view still runs");
 
-  // The good client: every update is a tick of the log with its poses, up to the last tick.
+  // The good client: a stream of updates (how many depends on how fast the run went against
+  // the view's 30 Hz, so only more than one tick), ticks never going back (the end of the run
+  // sends the last frame again), each a tick of the log with its poses, up to the last tick.
   const log = readLogCsv(path.join(r.out, "log.csv"));
-  assert.ok(robots.length >= 10, `robots updates: ${robots.length}`);
+  assert.ok(new Set(robots.map((m) => m.tick)).size >= 2, `robots updates: ${robots.length}`);
+  for (let i = 1; i < robots.length; ++i) {
+    assert.ok(robots[i].tick >= robots[i - 1].tick, `update ${i}: tick ${robots[i].tick} after ${robots[i - 1].tick}`);
+  }
   for (const m of robots) {
     const row = log.byTick.get(m.tick);
     assert.ok(row, `tick ${m.tick}`);

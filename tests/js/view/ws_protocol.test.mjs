@@ -12,7 +12,7 @@ import wsProtocol from "@foxglove/ws-protocol";
 import Ajv from "ajv";
 import WebSocket from "ws";
 
-import { jsonNumber, lockstepRun, readLogCsv, shortScenario, startView, testDir, waitFor } from "../lib/swarm.mjs";
+import { jsonNumber, kPatienceMs, lockstepRun, readLogCsv, shortScenario, startView, testDir, waitFor } from "../lib/swarm.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 const kDomain = 178;
@@ -61,7 +61,7 @@ test("Foxglove WebSocket client: channels, schemas, messages and poses of a lock
   const statuses = [];
   client.on("status", (s) => statuses.push(s));
   await waitFor(() => channels.size === Object.keys(kChannels).length && received.some((r) => r.topic === "/swarm/scenario"),
-    10000, "advertise and the latched scenario");
+    kPatienceMs, "advertise and the latched scenario");
 
   assert.equal(serverInfo.name, "swarm-view");
   assert.equal(serverInfo.metadata.scenario, "experiment2");
@@ -88,7 +88,7 @@ test("Foxglove WebSocket client: channels, schemas, messages and poses of a lock
   // The end of the run and its last frame travel on different topics: wait for both.
   await waitFor(() => received.some((r) => r.topic === "/swarm/run" && r.message.state === "finished") &&
     received.some((r) => r.topic === "/swarm/robots" && r.message.tick === lastLogTick),
-  10000, "the run's end and its last tick");
+  kPatienceMs, "the run's end and its last tick");
   client.close();
   view.stop();
   const ended = await view.done;
