@@ -17,9 +17,10 @@ namespace t = runtime::topics;
 
 namespace {
 
-/// Run()'s poll interval before the run has data (readiness is re-announced) and in lockstep.
-constexpr auto kWaitTimeout = std::chrono::milliseconds(10);
-/// Longest wait once the listeners answer the ticks (estop, run end, updates wake it at once).
+/// Longest wait: before the run (a match wakes it at once, and readiness is re-announced about
+/// every kReannounceNs) and once the listeners answer the ticks (estop, run end, updates wake it
+/// at once). Polling at 10 ms until the world started woke each waiting agent's main thread 97
+/// times a second (bench/participants_bench.sh), which many agents on one host pay together.
 constexpr auto kIdleTimeout = std::chrono::milliseconds(100);
 
 std::string MissingIds(const Scenario& scenario, const runtime::FrameReading& r) {
@@ -56,6 +57,8 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const Agent
   waitset_.attach(estop_.reader());
   waitset_.attach(updates_.reader());
   waitset_.attach(stop_.guard());
+  waitset_.attach_matched(poses_.reader());  // readiness follows the matches (OnWake)
+  waitset_.attach_matched(connectivity_reader_);
 }
 
 std::uint64_t Agent::LastKnownTick() const {
@@ -104,6 +107,7 @@ void Agent::TakeConnectivity(std::int64_t now_ns) {
   });
 }
 
+// Every wake: reading both matched statuses is also what un-triggers them (attach_matched).
 void Agent::LogMatches() {
   const std::uint32_t pose = poses_.matched();
   const std::uint32_t conn = connectivity_reader_.matched_publications();
@@ -193,7 +197,7 @@ std::optional<runtime::RunEnd> Agent::OnWake() {
   LogMatches();
   if (const auto end = run_end_.Poll()) return end;
   const std::int64_t now_ns = runtime::MonotonicNs();
-  ready_.Poll(now_ns, poses_.matched() > 0 && connectivity_reader_.matched_publications() > 0);
+  ready_.Poll(now_ns, pose_matched_ > 0 && connectivity_matched_ > 0);
   updates_.Poll(live_, NextTick());
   CheckStaleness(now_ns);
   return std::nullopt;
@@ -201,8 +205,7 @@ std::optional<runtime::RunEnd> Agent::OnWake() {
 
 dds::Duration Agent::WaitTimeout(std::int64_t now_ns) const {
   const std::lock_guard lock(mu_);
-  if (!frame_ || !connectivity_) return kWaitTimeout;
-  if (options_.lockstep || stale_zeroed_) return kIdleTimeout;
+  if (!frame_ || !connectivity_ || options_.lockstep || stale_zeroed_) return kIdleTimeout;
   // Stale once the older of the two is stale_after old: wake just after that.
   const std::int64_t stale_at = std::min(frame_->received_ns, connectivity_->received_ns) +
                                 static_cast<std::int64_t>(options_.stale_after_s * 1e9);

@@ -14,6 +14,11 @@ void WaitSet::attach_entity(dds_entity_t entity, dds_attach_t token) {
   fired_.resize(fired_.size() + 1);
 }
 
+void WaitSet::attach_matched_entity(dds_entity_t reader, dds_attach_t token) {
+  Check(dds_set_status_mask(reader, DDS_SUBSCRIPTION_MATCHED_STATUS), "dds_set_status_mask");
+  attach_entity(reader, token);
+}
+
 void WaitSet::detach_entity(dds_entity_t entity) {
   Check(dds_waitset_detach(entity_.handle(), entity), "dds_waitset_detach");
   if (fired_.size() > 1) fired_.pop_back();

@@ -51,11 +51,7 @@ Qos LatchedQos() {
   return q;
 }
 
-Qos EStopWriterQos() {
-  Qos q = LatchedQos();
-  q.liveliness_automatic(std::chrono::seconds(1));
-  return q;
-}
+Qos EStopWriterQos() { return LatchedQos(); }
 
 Qos EStopReaderQos() {
   Qos q = EStopWriterQos();

@@ -571,6 +571,44 @@ TEST(DdsTest, DataAvailableKeepsTheCallbacksExceptionForItsOwner) {
   SetLogSink(nullptr);
 }
 
+// Domain 114.
+// An agent waiting for its peers sleeps until a match changes instead of polling; its data still
+// goes to the listener, and a match once read does not wake it again.
+TEST(DdsTest, AttachMatchedWakesOnEachMatchChangeOnly) {
+  const Participant p = MakeParticipant(114);
+  const Topic<swarm_msg_Command> topic(p, Unique(topics::kCommand), &swarm_msg_Command_desc,
+                                       topics::CommandQos(1));
+  Reader<swarm_msg_Command> reader(topic, topics::CommandQos(topics::kTickWriterDepth));
+  Seen seen;
+  DataAvailable listener(reader, [&] {
+    const std::lock_guard lock(seen.mu);
+    for (const swarm_msg_Command& c : reader.take_copies()) seen.ticks.push_back(c.tick);
+    seen.cv.notify_all();
+  });
+  WaitSet ws(p);
+  ws.attach_matched(reader, 7);
+  EXPECT_TRUE(ws.wait(20ms).timed_out()) << "no writer yet";
+
+  std::optional<Writer<swarm_msg_Command>> writer;
+  writer.emplace(topic, topics::CommandQos(topics::kTickWriterDepth));
+  const WaitResult matched = ws.wait(kMatchTimeout);
+  ASSERT_FALSE(matched.timed_out());
+  EXPECT_TRUE(matched.contains(7));
+  EXPECT_EQ(reader.matched_publications(), 1u);
+  EXPECT_TRUE(ws.wait(20ms).timed_out()) << "read once, the match no longer wakes it";
+
+  ASSERT_TRUE(writer->wait_for_subscriptions(1, kMatchTimeout));
+  writer->write(swarm_msg_Command{1, 3, 0, 0, 0, 0});
+  ASSERT_TRUE(seen.WaitFor(1)) << "the listener still gets the data";
+  EXPECT_TRUE(ws.wait(20ms).timed_out()) << "data does not wake the waitset";
+  listener.Rethrow();
+
+  writer.reset();
+  ASSERT_FALSE(ws.wait(kMatchTimeout).timed_out()) << "the writer's end wakes it";
+  EXPECT_EQ(reader.matched_publications(), 0u);
+  EXPECT_TRUE(ws.wait(20ms).timed_out());
+}
+
 // ctest runs this executable's TESTs side by side; support/dds_isolation.cpp puts each TEST's
 // name into the discovery tag, so two TESTs on one domain id never meet.
 TEST(DdsTestIsolation, EachTestsDiscoveryTagNamesTheTest) {

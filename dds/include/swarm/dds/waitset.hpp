@@ -41,6 +41,14 @@ class WaitSet {
   void attach(const GuardCondition& guard, dds_attach_t token = 0) {
     attach_entity(guard.handle(), token);
   }
+  /// Fires when the set of writers matched to `reader` changes, so a loop waiting for its
+  /// peers need not poll. Narrows the reader's status mask to that status (listeners still
+  /// run: Cyclone calls them whatever the mask). The status stays triggered until read:
+  /// every wake must call reader.matched_publications().
+  template <class T>
+  void attach_matched(const Reader<T>& reader, dds_attach_t token = 0) {
+    attach_matched_entity(reader.handle(), token);
+  }
   template <class T>
   void detach(const Reader<T>& reader) {
     detach_entity(reader.read_condition());
@@ -53,6 +61,7 @@ class WaitSet {
 
   /// Low level: attach/detach any condition or entity handle.
   void attach_entity(dds_entity_t entity, dds_attach_t token);
+  void attach_matched_entity(dds_entity_t reader, dds_attach_t token);
   void detach_entity(dds_entity_t entity);
 
   dds_entity_t handle() const noexcept { return entity_.handle(); }

@@ -81,9 +81,12 @@ Qos EveryRobotCommandReaderQos();
 Qos LatchedQos();
 
 /// swarm/estop writers (every holder's, `swarm estop`'s): LatchedQos (reliable,
-/// transient-local, keep-last 1: the writer's one sample is its current stop state) plus
-/// automatic liveliness with a 1 s lease, so a killed holder stops counting as matched within
-/// it instead of the 10 s participant lease.
+/// transient-local, keep-last 1: the writer's one sample is its current stop state). Liveliness
+/// is the participant's: a killed holder stops counting as matched after the participant lease
+/// (Cyclone's 10 s on one host, the deployment's `lease` across hosts). A shorter writer lease
+/// would make every holder's participant assert liveliness to every other participant that
+/// often: N² messages, which alone took a core at 64 agents (docs/runtime.md, "Many processes
+/// on one host").
 Qos EStopWriterQos();
 /// swarm/estop readers: as the writers but keep-all. The topic is keyless and every holder
 /// writes it, so with keep-last 1 a late joiner receiving every holder's state at once would keep
