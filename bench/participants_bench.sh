@@ -41,23 +41,18 @@ remove_ns() {
 trap remove_ns EXIT
 
 udp_in() { ip netns exec "$NS" awk '/^Udp: [0-9]/ { print $2; exit }' /proc/net/snmp; }
-# cpu_ticks PID...: utime + stime of the processes, in clock ticks.
+# cpu_ticks PID...: utime + stime of the processes, in clock ticks. One awk for all of them:
+# a fork per process took minutes on a machine this benchmark had overloaded.
 cpu_ticks() {
-  local p total=0 f
-  for p in "$@"; do
-    f=$(cut -d' ' -f14,15 "/proc/$p/stat" 2>/dev/null) || continue
-    total=$((total + ${f% *} + ${f#* }))
-  done
-  echo "$total"
+  local files=()
+  for p in "$@"; do files+=("/proc/$p/stat"); done
+  awk '{ s += $14 + $15 } END { print s + 0 }' "${files[@]}" 2>/dev/null
 }
 # wakeups PID...: voluntary context switches of all their threads.
 wakeups() {
-  local p total=0 n
-  for p in "$@"; do
-    n=$(cat /proc/"$p"/task/*/status 2>/dev/null | awk '/^voluntary_ctxt_switches/ { s += $2 } END { print s + 0 }')
-    total=$((total + n))
-  done
-  echo "$total"
+  local files=()
+  for p in "$@"; do files+=(/proc/"$p"/task/*/status); done
+  awk '/^voluntary_ctxt_switches/ { s += $2 } END { print s + 0 }' "${files[@]}" 2>/dev/null
 }
 
 hz=$(getconf CLK_TCK)
