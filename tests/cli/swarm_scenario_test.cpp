@@ -3,6 +3,7 @@
 // remade by the command it records; bad flags exit 2 naming the flag.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,8 +21,11 @@ namespace {
 using testing::Program;
 using testing::RunCommand;
 
+/// One file per process: two builds testing side by side on one host (seen: a fresh-clone
+/// check beside a soak) read each other's half-written files under a shared name.
 std::filesystem::path TempFile(const std::string& name) {
-  return std::filesystem::temp_directory_path() / ("swarm_scenario_test_" + name + ".yaml");
+  return std::filesystem::temp_directory_path() /
+         ("swarm_scenario_test_" + name + "_" + std::to_string(::getpid()) + ".yaml");
 }
 
 std::string ReadAll(const std::filesystem::path& file) {
