@@ -16,7 +16,11 @@
 # Environment: SIZES (default "16 64 128"), MEASURE (seconds, default 10), WARMUP (seconds before
 # measuring, default 5 + N/8), CYCLONE_EXTRA (Cyclone XML merged after the loopback file, e.g.
 # '<CycloneDDS><Domain><Discovery><LeaseDuration>10s</LeaseDuration></Discovery></Domain>
-# </CycloneDDS>'), LABEL (names the variant in the output), OUT (work directory).
+# </CycloneDDS>'), LABEL (names the variant in the output), OUT (work directory), CENSUS (seconds:
+# after each measurement, bench/rtps_census.py counts the RTPS submessages on the namespace's lo by
+# kind and writer, into n_N/census.txt).
+# "Peer losses/s" counts the agents' "peer left or lost" log lines during the measurement: each is
+# a participant whose lease expired while it ran, i.e. discovery that does not settle.
 set -euo pipefail
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck source=bench/bench_lib.sh
@@ -55,13 +59,16 @@ wakeups() {
   awk '/^voluntary_ctxt_switches/ { s += $2 } END { print s + 0 }' "${files[@]}" 2>/dev/null
 }
 
+# losses DIR: "peer left or lost" lines in the agents' logs so far.
+losses() { cat "$1"/agent-*.log | grep -c 'peer left or lost' || true; }
+
 hz=$(getconf CLK_TCK)
 {
   echo "participants_bench ($LABEL), $(date -u +%FT%TZ), $(git -C "$REPO" rev-parse --short HEAD 2>/dev/null || echo '?')"
   echo "CPU: $(awk -F': ' '/model name/ { print $2; exit }' /proc/cpuinfo), $(nproc) cores"
   echo "CYCLONEDDS_URI: $CYCLONEDDS_URI"
-  echo "| N agents | participants | UDP datagrams/s | per participant | CPU (% of a core) | per participant | wake-ups/s per participant |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| N agents | participants | UDP datagrams/s | per participant | CPU (% of a core) | per participant | wake-ups/s per participant | peer losses/s |"
+  echo "|---|---|---|---|---|---|---|---|"
 } | tee "$OUT/results.txt"
 
 for n in $SIZES; do
@@ -77,17 +84,25 @@ for n in $SIZES; do
     run_in "$dir/agent-$id.log" "$BIN/swarm-agent" --domain 0 --scenario "$dir/scenario.yaml" --id "$id"
   done
   sleep "${WARMUP:-$((5 + n / 8))}"
-  u0=$(udp_in) c0=$(cpu_ticks "${PIDS[@]}") w0=$(wakeups "${PIDS[@]}") t0=$(now_s)
+  # Each clock reading right before its counters, so both windows start their reads alike (on
+  # a saturated machine the reads take a while); the slow log scan outside them.
+  l0=$(losses "$dir")
+  t0=$(now_s) u0=$(udp_in) c0=$(cpu_ticks "${PIDS[@]}") w0=$(wakeups "${PIDS[@]}")
   sleep "$MEASURE"
-  u1=$(udp_in) c1=$(cpu_ticks "${PIDS[@]}") w1=$(wakeups "${PIDS[@]}") t1=$(now_s)
+  t1=$(now_s) u1=$(udp_in) c1=$(cpu_ticks "${PIDS[@]}") w1=$(wakeups "${PIDS[@]}")
+  l1=$(losses "$dir")
   alive=0
   for p in "${PIDS[@]}"; do kill -0 "$p" 2>/dev/null && alive=$((alive + 1)); done
   parts=$((n + 1))
   ((alive == parts)) || echo "participants_bench: N = $n: only $alive of $parts processes still run (see $dir)" >&2
-  awk -v n="$n" -v p="$parts" -v du=$((u1 - u0)) -v dc=$((c1 - c0)) -v dw=$((w1 - w0)) \
+  awk -v n="$n" -v p="$parts" -v du=$((u1 - u0)) -v dc=$((c1 - c0)) -v dw=$((w1 - w0)) -v dl=$((l1 - l0)) \
     -v t0="$t0" -v t1="$t1" -v hz="$hz" 'BEGIN { s = t1 - t0;
-      printf "| %d | %d | %.0f | %.1f | %.1f | %.2f | %.1f |\n", n, p, du / s, du / s / p,
-        100 * dc / hz / s, 100 * dc / hz / s / p, dw / s / p }' | tee -a "$OUT/results.txt"
+      printf "| %d | %d | %.0f | %.1f | %.1f | %.2f | %.1f | %.1f |\n", n, p, du / s, du / s / p,
+        100 * dc / hz / s, 100 * dc / hz / s / p, dw / s / p, dl / s }' | tee -a "$OUT/results.txt"
+  if [[ -n ${CENSUS:-} ]]; then
+    ip netns exec "$NS" chrt -f 50 python3 "$REPO/bench/rtps_census.py" "$CENSUS" >"$dir/census.txt"
+    sed 's/^/  /' "$dir/census.txt"
+  fi
   remove_ns
 done
 echo "work directory: $OUT"
