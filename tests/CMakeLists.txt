@@ -14,6 +14,12 @@ function(swarm_test_dds_env out name)
       PARENT_SCOPE)
 endfunction()
 
+# Each TEST's own discovery tag (support/dds_isolation.cpp), compiled once and linked into every
+# GoogleTest executable (an object library: its objects are linked whole, so the listener's
+# static registration is never dropped as an unused archive member would be).
+add_library(swarm_test_dds_isolation OBJECT support/dds_isolation.cpp)
+target_link_libraries(swarm_test_dds_isolation PRIVATE GTest::gtest)
+
 # swarm_add_gtest(NAME SOURCES a.cpp ... LIBS lib ... [LABELS quick|slow ...] [TIMEOUT s])
 # One GoogleTest executable; each TEST becomes its own ctest entry so `ctest -j` spreads them.
 function(swarm_add_gtest name)
@@ -24,8 +30,9 @@ function(swarm_add_gtest name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 120)
   endif()
-  add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support/dds_isolation.cpp)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} swarm_test_dds_isolation GTest::gtest
+                                        GTest::gtest_main)
   # Shared helpers: #include "support/child.hpp" (running programs alongside the test; link
   # swarm::launch) and "support/process.hpp" (run a command to completion).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
