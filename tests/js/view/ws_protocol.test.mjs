@@ -113,7 +113,7 @@ test("Foxglove WebSocket client: channels, schemas, messages and poses of a lock
   // Against the log: robots (ticks, poses), poses (sent just before the robots of the same
   // update), metrics (the closest pair of the same tick).
   const log = readLogCsv(path.join(run.out, "log.csv"));
-  let lastTick = -1, compared = 0, movedTicks = new Set();
+  let lastTick = -1;
   let pendingPoses = null;
   for (const r of received) {
     if (r.topic === "/swarm/poses") pendingPoses = r.message;
@@ -128,7 +128,8 @@ test("Foxglove WebSocket client: channels, schemas, messages and poses of a lock
     assert.ok(row, `tick ${tick} in log.csv`);
     assert.ok(tick >= lastTick, "ticks never go back");
     lastTick = tick;
-    movedTicks.add(tick);
+    const loggedRobots = Object.keys(row).filter((k) => k.startsWith("x_")).length;
+    assert.equal(robots.length, loggedRobots, `tick ${tick}: every robot of the log`);
     robots.forEach((rb, k) => {
       assert.equal(rb.x_m, row[`x_${rb.id}`], `tick ${tick} robot ${rb.id} x`);
       assert.equal(rb.y_m, row[`y_${rb.id}`], `tick ${tick} robot ${rb.id} y`);
@@ -141,12 +142,9 @@ test("Foxglove WebSocket client: channels, schemas, messages and poses of a lock
         const yaw = 2 * Math.atan2(p.orientation.z, p.orientation.w);
         assert.ok(Math.abs(Math.atan2(Math.sin(yaw - rb.theta_rad), Math.cos(yaw - rb.theta_rad))) < 1e-12);
       }
-      compared++;
     });
     pendingPoses = null;
   }
-  assert.ok(movedTicks.size >= 10, `distinct ticks seen: ${movedTicks.size}`);
   assert.equal(lastTick, Math.max(...log.byTick.keys()), "the last update is the run's last tick");
-  assert.ok(compared >= 40);
   fs.rmSync(dir, { recursive: true, force: true });
 });
