@@ -18,6 +18,7 @@ add_library(swarm_runtime
   src/process_main.cpp
   src/rate_limited.cpp
   src/ready.cpp
+  src/robot_ids.cpp
   src/run_end.cpp
   src/scenario_source.cpp
   src/security_config.cpp

@@ -3,12 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <string>
 
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/exit_codes.hpp"
+#include "swarm/runtime/robot_ids.hpp"
 #include "swarm/runtime/topics.hpp"
 
 namespace swarm::agent {
@@ -33,25 +35,47 @@ std::string MissingIds(const Scenario& scenario, const runtime::FrameReading& r)
   return out;
 }
 
+std::vector<int> IdsOf(const Scenario& scenario, const std::vector<int>& indices) {
+  std::vector<int> ids;
+  for (int index : indices) ids.push_back(scenario.robots[index].id);
+  return ids;
+}
+
+std::vector<runtime::ReadyKey> ReadyKeys(const std::vector<int>& ids) {
+  std::vector<runtime::ReadyKey> keys;
+  for (int id : ids) keys.push_back({runtime::kRoleAgent, id});
+  return keys;
+}
+
+std::string Who(const std::vector<int>& ids) {
+  return (ids.size() == 1 ? "robot " : "robots ") + runtime::DescribeRobotIds(ids);
+}
+
 }  // namespace
 
-Agent::Agent(runtime::Bus& bus, const Scenario& scenario, int index, const AgentOptions& options,
-             const runtime::StopSignals& stop, const runtime::PeerWatch* peers)
+Agent::Agent(runtime::Bus& bus, const Scenario& scenario, const std::vector<int>& indices,
+             const AgentOptions& options, const runtime::StopSignals& stop,
+             const runtime::PeerWatch* peers)
     : scenario_(scenario),
       live_(scenario),
       ids_(scenario),
-      index_(index),
-      id_(scenario.robots[index].id),
+      who_(Who(IdsOf(scenario, indices))),
       options_(options),
       stop_(stop),
       poses_(bus, scenario, 1, options.lockstep, peers),
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(1)),
       run_end_(bus),
-      command_writer_(bus.command(), t::CommandWriterQos(scenario.robots[index].id)),
-      ready_(bus, {runtime::kRoleAgent, id_}),
-      estop_(bus, "agent " + std::to_string(id_)),
-      updates_(bus, "agent " + std::to_string(id_)),
+      ready_(bus, ReadyKeys(IdsOf(scenario, indices))),
+      estop_(bus, "agent " + runtime::DescribeRobotIds(IdsOf(scenario, indices))),
+      updates_(bus, "agent " + runtime::DescribeRobotIds(IdsOf(scenario, indices))),
       waitset_(bus.participant()) {
+  assert(!indices.empty());
+  robots_.reserve(indices.size());
+  for (int index : indices) {
+    const int id = scenario.robots[index].id;
+    robots_.push_back(
+        {index, id, dds::Writer<swarm_msg_Command>(bus.command(), t::CommandWriterQos(id))});
+  }
   // Poses and connectivity are the listeners' (Run()), not the waitset's.
   waitset_.attach(run_end_.reader());
   waitset_.attach(estop_.reader());
@@ -72,8 +96,17 @@ std::int64_t Agent::NextTick() const {
   return last_answered_ ? static_cast<std::int64_t>(*last_answered_) + 1 : 0;
 }
 
-void Agent::Publish(std::uint64_t tick, const Command& command) {
-  command_writer_.write(runtime::MakeCommand(id_, tick, command));
+void Agent::Publish(Robot& robot, std::uint64_t tick, const Command& command) {
+  robot.command_writer.write(runtime::MakeCommand(robot.id, tick, command));
+}
+
+void Agent::PublishZeros(std::uint64_t tick) {
+  for (Robot& robot : robots_) Publish(robot, tick, Command{});
+}
+
+void Agent::WaitForAcks() {
+  for (const Robot& robot : robots_)
+    dds_wait_for_acks(robot.command_writer.handle(), DDS_MSECS(500));
 }
 
 void Agent::TakePoses(std::int64_t now_ns) {
@@ -111,7 +144,10 @@ void Agent::TakeConnectivity(std::int64_t now_ns) {
 void Agent::LogMatches() {
   const std::uint32_t pose = poses_.matched();
   const std::uint32_t conn = connectivity_reader_.matched_publications();
-  const std::uint32_t cmd = command_writer_.matched_subscriptions();
+  // The robot with the fewest: each writer matches the same readers, one by one.
+  std::uint32_t cmd = robots_.front().command_writer.matched_subscriptions();
+  for (const Robot& robot : robots_)
+    cmd = std::min(cmd, robot.command_writer.matched_subscriptions());
   if (pose != pose_matched_) spdlog::info("pose publications matched: {}", pose);
   if (conn != connectivity_matched_) spdlog::info("connectivity publications matched: {}", conn);
   if (cmd != command_matched_) spdlog::info("command subscriptions matched: {}", cmd);
@@ -127,7 +163,7 @@ void Agent::CheckStaleness(std::int64_t now_ns) {
   const auto limit_ns = static_cast<std::int64_t>(options_.stale_after_s * 1e9);
   if (age_ns > limit_ns) {
     if (!stale_zeroed_) {
-      Publish(LastKnownTick(), Command{});
+      PublishZeros(LastKnownTick());
       stale_zeroed_ = true;
       spdlog::warn("stale pose/connectivity data (age {:.1f} ms): commanding zero velocity",
                    static_cast<double>(age_ns) / 1e6);
@@ -139,10 +175,21 @@ void Agent::CheckStaleness(std::int64_t now_ns) {
 }
 
 void Agent::TakeStop() {
-  const bool was = estop_.Stops(id_);
-  if (estop_.Poll() && estop_.Stops(id_) && !was) {
-    Publish(LastKnownTick(), Command{});
+  std::vector<bool> was;
+  for (const Robot& robot : robots_) was.push_back(estop_.Stops(robot.id));
+  if (!estop_.Poll()) return;
+  std::vector<int> stopped;
+  for (std::size_t k = 0; k < robots_.size(); ++k) {
+    if (was[k] || !estop_.Stops(robots_[k].id)) continue;
+    Publish(robots_[k], LastKnownTick(), Command{});
+    stopped.push_back(robots_[k].id);
+  }
+  if (stopped.empty()) return;
+  if (robots_.size() == 1) {
     spdlog::warn("emergency stop: commanding zero velocity until it is released");
+  } else {
+    spdlog::warn("emergency stop of {}: commanding zero velocity until it is released",
+                 Who(stopped));
   }
 }
 
@@ -154,8 +201,9 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
   last_answered_ = k;
   ++answered_;
   const runtime::FrameReading& r = frame_->reading;
-  if (estop_.Stops(id_)) {
-    Publish(k, Command{});
+  if (std::all_of(robots_.begin(), robots_.end(),
+                  [&](const Robot& robot) { return estop_.Stops(robot.id); })) {
+    PublishZeros(k);
     return;
   }
   if (!r.Complete()) {
@@ -165,19 +213,26 @@ void Agent::AnswerIfReady(std::int64_t now_ns) {
           "velocity ({} incomplete frame(s) since the last report)",
           k, MissingIds(scenario_, r), n);
     }
-    Publish(k, Command{});
+    PublishZeros(k);
     return;
   }
   // Scaled exactly as the in-process runner scales it (1: the raw command bit for bit), with
   // the goals and gains of tick k.
   const Scenario& scenario = live_.Advance(static_cast<std::int64_t>(k));
-  const Command cmd = ScaleCommand(
-      scenario, index_,
-      RobotCommand(scenario, index_, r.poses, PositionsOf(r.poses), connectivity_->reading.terms),
-      connectivity_->reading.step.Factor());
-  Publish(k, cmd);
-  spdlog::debug("tick {}: vx {} vy {} v {} omega {}", k, cmd.vx_mps, cmd.vy_mps, cmd.v_mps,
-                cmd.omega_radps);
+  const Positions positions = PositionsOf(r.poses);
+  for (Robot& robot : robots_) {
+    if (estop_.Stops(robot.id)) {
+      Publish(robot, k, Command{});
+      continue;
+    }
+    const Command cmd = ScaleCommand(
+        scenario, robot.index,
+        RobotCommand(scenario, robot.index, r.poses, positions, connectivity_->reading.terms),
+        connectivity_->reading.step.Factor());
+    Publish(robot, k, cmd);
+    spdlog::debug("tick {}: robot {}: vx {} vy {} v {} omega {}", k, robot.id, cmd.vx_mps,
+                  cmd.vy_mps, cmd.v_mps, cmd.omega_radps);
+  }
 }
 
 void Agent::OnData() {
@@ -220,8 +275,10 @@ void Agent::StopListening() {
 }
 
 int Agent::Run() {
-  spdlog::info("agent for robot {} (index {}) of '{}' started: {} robots, {}, stale after {} s{}",
-               id_, index_, scenario_.name, scenario_.robots.size(),
+  const std::string where =
+      robots_.size() == 1 ? " (index " + std::to_string(robots_.front().index) + ")" : "";
+  spdlog::info("agent for {}{} of '{}' started: {} robots, {}, stale after {} s{}", who_, where,
+               scenario_.name, scenario_.robots.size(),
                scenario_.model == RobotModel::kUnicycle ? "unicycle" : "single integrator",
                options_.stale_after_s, options_.lockstep ? " (lockstep: staleness off)" : "");
   pose_listener_.emplace(poses_.reader(), [this] { OnData(); });
@@ -232,11 +289,11 @@ int Agent::Run() {
       StopListening();  // no answer may follow the zero
       const std::lock_guard lock(mu_);
       const std::uint64_t tick = LastKnownTick();
-      Publish(tick, Command{});
-      // Let the zero command reach the matched readers before the writer goes away.
-      dds_wait_for_acks(command_writer_.handle(), DDS_MSECS(500));
-      spdlog::info("stop signal {}: published zero command (tick {}), exiting",
-                   stop_.signal_number(), tick);
+      PublishZeros(tick);
+      // Let the zero commands reach the matched readers before the writers go away.
+      WaitForAcks();
+      spdlog::info("stop signal {}: published zero command{} (tick {}), exiting",
+                   stop_.signal_number(), robots_.size() == 1 ? "" : "s", tick);
       return runtime::kExitOk;
     }
     waitset_.wait(WaitTimeout(runtime::MonotonicNs()));
@@ -246,8 +303,8 @@ int Agent::Run() {
       StopListening();
       spdlog::info("run {} at tick {}: exiting ({} ticks answered)", end->Describe(), end->tick,
                    answered_.load());
-      // The world has the last command, but the recorder may not yet: deliver it first.
-      dds_wait_for_acks(command_writer_.handle(), DDS_MSECS(500));
+      // The world has the last commands, but the recorder may not yet: deliver them first.
+      WaitForAcks();
       return runtime::kExitOk;
     }
   }

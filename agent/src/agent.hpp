@@ -1,10 +1,17 @@
 #pragma once
-/// @file The agent loop of docs/runtime.md: robot K's controller as a process. It holds the
-/// newest PoseFrame and Connectivity, answers each tick k once both are for k with its own
-/// command scaled by the sample's step factor (ScaleCommand), and commands zero velocity when
-/// its data is stale, incomplete, when it is stopped, or while an emergency stop (swarm/estop)
-/// covers its robot (a zero at once on receipt, then every tick it answers). Live updates of
-/// goals and gains (swarm/update) join its LiveScenario as they arrive.
+/// @file The agent loop of docs/runtime.md: the controller of robot K, or of several robots, as
+/// a process. It holds the newest PoseFrame and Connectivity, answers each tick k once both are
+/// for k with each robot's command scaled by the sample's step factor (ScaleCommand), and
+/// commands zero velocity when its data is stale, incomplete, when it is stopped, or, robot by
+/// robot, while an emergency stop (swarm/estop) covers a robot (a zero at once on receipt, then
+/// every tick it answers). Live updates of goals and gains (swarm/update) join its LiveScenario
+/// as they arrive.
+///
+/// Several robots in one process (`swarm-agent --id 1-16`) share its participant and its
+/// readers, so a host pays Cyclone's per-process cost (receive threads, discovery: N² in the
+/// participants) once for them; each robot keeps its own command writer in its own partition
+/// (robot-K), exactly as a process of its own would have it (docs/runtime.md, "Many robots in
+/// one agent process").
 ///
 /// Threads (docs/runtime.md, "Hot path"): pose frames and connectivity are taken, and the tick
 /// answered, by data-available listeners on Cyclone's receive thread, so a sample is acted on
@@ -16,6 +23,8 @@
 #include <cstdint>
 #include <mutex>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/core/schedule.hpp"
@@ -39,28 +48,36 @@ class PeerWatch;
 namespace swarm::agent {
 
 struct AgentOptions {
-  int id = -1;                  ///< Scenario robot id this agent controls.
   double stale_after_s = 0.05;  ///< Data older than this (reception time) -> zero command.
   bool lockstep = false;        ///< Lockstep run: no staleness zeroing (pauses are legal).
 };
 
-/// One robot's control loop, for a robot runtime::ControlledRobotIndex accepted. Not copyable
-/// or movable (it refers to the scenario and the bus).
+/// The control loop of one or more robots, at scenario indices runtime::ControlledRobotIndices
+/// accepted. Not copyable or movable (it refers to the scenario and the bus).
 class Agent {
  public:
-  /// `peers` (may be null) names intruding writers in logs.
-  Agent(runtime::Bus& bus, const Scenario& scenario, int index, const AgentOptions& options,
-        const runtime::StopSignals& stop, const runtime::PeerWatch* peers = nullptr);
+  /// `indices`: not empty, no index twice. `peers` (may be null) names intruding writers in
+  /// logs.
+  Agent(runtime::Bus& bus, const Scenario& scenario, const std::vector<int>& indices,
+        const AgentOptions& options, const runtime::StopSignals& stop,
+        const runtime::PeerWatch* peers = nullptr);
   Agent(const Agent&) = delete;
   Agent& operator=(const Agent&) = delete;
 
   /// Runs until RunControl finished/aborted (returns 0) or a stop signal (publishes a zero
   /// command, returns 0). Ticks are answered only while it runs.
   int Run();
-  /// Ticks answered so far (any thread).
+  /// Ticks answered so far (any thread); a tick counts once, however many robots.
   std::int64_t answered() const { return answered_.load(); }
 
  private:
+  /// A robot this process controls.
+  struct Robot {
+    int index;  ///< In the scenario.
+    int id;
+    dds::Writer<swarm_msg_Command> command_writer;  ///< In partition robot-<id> only.
+  };
+
   struct HeldFrame {
     runtime::FrameReading reading;
     std::int64_t received_ns = 0;
@@ -88,24 +105,27 @@ class Agent {
   void LogMatches();
   void CheckStaleness(std::int64_t now_ns);
   void AnswerIfReady(std::int64_t now_ns);
-  /// Takes swarm/estop; publishes a zero at once when this robot just became stopped.
+  /// Takes swarm/estop; publishes a zero at once for each robot that just became stopped.
   void TakeStop();
-  void Publish(std::uint64_t tick, const Command& command);
+  void Publish(Robot& robot, std::uint64_t tick, const Command& command);
+  /// A zero command for every robot (stale data, a stop signal).
+  void PublishZeros(std::uint64_t tick);
+  /// Waits (bounded) until each robot's zero reached its matched readers.
+  void WaitForAcks();
   /// Tick a zero command (stale data, stop) is published for.
   std::uint64_t LastKnownTick() const;
 
   const Scenario& scenario_;
   LiveScenario live_;  ///< scenario_ with the updates due by the last tick answered applied
   IdIndex ids_;
-  int index_;
-  int id_;
+  std::vector<Robot> robots_;
+  std::string who_;  ///< "robot 3", "robots 1-16": for logs.
   AgentOptions options_;
   const runtime::StopSignals& stop_;
 
   runtime::PoseIntake poses_;
   dds::Reader<swarm_msg_Connectivity> connectivity_reader_;
   runtime::RunEndWatch run_end_;
-  dds::Writer<swarm_msg_Command> command_writer_;
   runtime::ReadyAnnouncer ready_;
   runtime::StopLatch estop_;
   runtime::UpdateFollower updates_;  ///< Live updates (swarm set), added to live_.

@@ -15,6 +15,7 @@
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/peer_watch.hpp"
+#include "swarm/runtime/robot_ids.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -75,15 +76,15 @@ bool PollUntil(runtime::StopLatch& latch,
 int RunEStop(const EStopOptions& o) {
   std::vector<std::int32_t> ids;
   if (!o.robots.empty()) {
-    const auto parsed = runtime::ParseRobotIds(o.robots);
-    if (!parsed) {
-      std::fprintf(stderr,
-                   "swarm estop: --robots %s: expected robot ids >= 0 separated by commas "
-                   "(e.g. 1,2,5)\n",
-                   o.robots.c_str());
+    const runtime::RobotIds parsed = runtime::ParseRobotIds(o.robots);
+    if (!parsed.error.empty()) {
+      std::fprintf(stderr, "swarm estop: --robots: %s (e.g. 1,2,5 or 1-16)\n",
+                   parsed.error.c_str());
       return kExitBadInput;
     }
-    ids = *parsed;
+    // A robot named twice is still one robot: an emergency stop is not refused for that.
+    std::set<std::int32_t> distinct(parsed.ids.begin(), parsed.ids.end());
+    ids.assign(distinct.begin(), distinct.end());
   }
   const auto timeout =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeout_s));
@@ -193,7 +194,7 @@ CommandMain AddEStopCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--reason", opt->reason, "Why (logged by every process)");
   cmd->add_option("--robots", opt->robots,
-                  "Only these robots (scenario ids, e.g. 1,2,5), added to those already "
+                  "Only these robots (scenario ids, e.g. 1,2,5 or 1-16), added to those already "
                   "stopped; with --release: release only these");
   cmd->add_flag("--release", opt->release,
                 "Release the stop (of every robot, or of --robots): commands pass again");

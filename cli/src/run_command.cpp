@@ -28,6 +28,7 @@
 // after the run ends) and prints its URL.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -45,6 +46,7 @@
 #include "swarm/launch/group.hpp"
 #include "swarm/runtime/access_policy.hpp"
 #include "swarm/runtime/bus.hpp"
+#include "swarm/runtime/robot_ids.hpp"
 #include "swarm/runtime/security_config.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/scenario/load.hpp"
@@ -75,6 +77,7 @@ struct RunOptions {
   int view_port = 8765;
   std::string keys_dir;  // a secured domain: the keystore of `swarm keys`
   bool secure = false;   // a secured domain with a fresh keystore in OUT/keys
+  int robots_per_agent = 1;
 };
 
 // The runtime's programs sit beside this one (build/bin or the install prefix's bin).
@@ -107,13 +110,27 @@ std::vector<Launch> Plan(const Scenario& s, const RunOptions& o, const fs::path&
   }
   plan.push_back({"recorder", consumer({bin + "swarm-recorder", "--out", out.string()})});
   plan.push_back({"coordinator", consumer({bin + "swarm-coordinator"})});
+  // The controlled robots in scenario order, robots_per_agent to a process.
+  std::vector<int> controlled;
   for (const RobotSpec& r : s.robots) {
-    if (r.script) continue;
-    plan.push_back({"agent-" + std::to_string(r.id),
-                    consumer({bin + "swarm-agent", "--id", std::to_string(r.id)})});
+    if (!r.script) controlled.push_back(r.id);
+  }
+  for (std::size_t first = 0; first < controlled.size();
+       first += static_cast<std::size_t>(o.robots_per_agent)) {
+    const auto end = controlled.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                              controlled.size(), first + o.robots_per_agent));
+    const std::string ids = runtime::DescribeRobotIds(
+        std::vector<int>(controlled.begin() + static_cast<std::ptrdiff_t>(first), end));
+    plan.push_back({"agent-" + ids, consumer({bin + "swarm-agent", "--id", ids})});
   }
   if (o.world == "sim") {
-    plan.push_back({"simworld", with({bin + "swarm-simworld", "--scenario", o.scenario})});
+    std::vector<std::string> argv = {bin + "swarm-simworld", "--scenario", o.scenario};
+    // Its default counts a pose reader per agent: one per robot.
+    if (o.robots_per_agent > 1) {
+      const std::size_t readers = plan.size() - (o.view ? 1 : 0);  // recorder, coordinator, agents
+      argv.insert(argv.end(), {"--peers", std::to_string(readers)});
+    }
+    plan.push_back({"simworld", with(std::move(argv))});
   } else {
     std::vector<std::string> argv = {bin + "swarm-mocap"};
     if (o.world == "mocap") {
@@ -185,6 +202,12 @@ int RunDistributed(RunOptions o) {
     std::fprintf(stderr,
                  "swarm run: --lockstep needs --world sim (a tracker or a log does not "
                  "wait for commands)\n");
+    return kExitBadInput;
+  }
+  if (o.robots_per_agent > 1 && (o.secure || !o.keys_dir.empty())) {
+    std::fprintf(stderr,
+                 "swarm run: --robots-per-agent needs an unsecured domain: a keystore issues one "
+                 "identity per robot's agent (agent-K, allowed to command robot K only)\n");
     return kExitBadInput;
   }
   if (o.world != "replay" && o.speed != 1.0) {
@@ -327,7 +350,8 @@ CommandMain AddRunCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "run",
       "Run a scenario as separate processes over DDS on this host (the world, "
-      "coordinator, one agent per robot, recorder); writes DIR/log.csv, "
+      "coordinator, one agent per robot or per --robots-per-agent robots, recorder); writes "
+      "DIR/log.csv, "
       "DIR/summary.json and DIR/processes/*.log; prints the summary. The world is "
       "swarm-simworld (--world sim, default), or swarm-mocap: live motion capture "
       "(--world mocap --mocap-config FILE; the run lasts the scenario's duration, then "
@@ -373,6 +397,12 @@ CommandMain AddRunCommand(CLI::App& app) {
                 "print its URL");
   cmd->add_option("--view-port", opt->view_port, "--view: its TCP port")
       ->check(CLI::Range(1, 65535))
+      ->capture_default_str();
+  cmd->add_option("--robots-per-agent", opt->robots_per_agent,
+                  "Robots per agent process (swarm-agent --id A-B): fewer processes and DDS "
+                  "participants for many robots on one host (docs/runtime.md); not with --keys "
+                  "or --secure")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s,
                   "Wall-clock limit in seconds (default: from the scenario's duration, divided by "

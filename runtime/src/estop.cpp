@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <charconv>
 #include <limits>
 
 #include "swarm/runtime/topics.hpp"
@@ -95,25 +94,6 @@ std::variant<StopState, std::string> NextStop(const StopState& current,
   }
   next.engaged = !next.robot_ids.empty();
   return next;
-}
-
-std::optional<std::vector<std::int32_t>> ParseRobotIds(const std::string& text) {
-  std::vector<std::int32_t> ids;
-  const char* p = text.data();
-  const char* end = p + text.size();
-  for (;;) {
-    std::int32_t id = 0;
-    const auto [next, ec] = std::from_chars(p, end, id);
-    if (ec != std::errc() || next == p || id < 0) return std::nullopt;
-    ids.push_back(id);
-    p = next;
-    if (p == end) break;
-    if (*p != ',') return std::nullopt;
-    ++p;
-  }
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  return ids;
 }
 
 StopLatch::StopLatch(Bus& bus, std::string holder)

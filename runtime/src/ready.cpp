@@ -1,6 +1,7 @@
 #include "swarm/runtime/ready.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 #include "swarm/runtime/topics.hpp"
 
@@ -29,11 +30,18 @@ std::string DescribeKeys(const std::vector<ReadyKey>& keys) {
 }
 
 ReadyAnnouncer::ReadyAnnouncer(Bus& bus, ReadyKey key)
-    : writer_(bus.ready(), topics::LatchedQos()), key_(std::move(key)) {}
+    : ReadyAnnouncer(bus, std::vector<ReadyKey>{std::move(key)}) {}
+
+ReadyAnnouncer::ReadyAnnouncer(Bus& bus, std::vector<ReadyKey> keys)
+    : writer_(bus.ready(), topics::LatchedQos()), keys_(std::move(keys)) {
+  assert(!keys_.empty());
+}
 
 void ReadyAnnouncer::Publish() {
-  const swarm_msg_Ready sample{const_cast<char*>(key_.role.c_str()), key_.robot_id, through_tick_};
-  writer_.write(sample);
+  for (const ReadyKey& key : keys_) {
+    const swarm_msg_Ready sample{const_cast<char*>(key.role.c_str()), key.robot_id, through_tick_};
+    writer_.write(sample);
+  }
 }
 
 void ReadyAnnouncer::Poll(std::int64_t now_ns, bool matched) {

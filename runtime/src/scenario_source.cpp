@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,22 @@ RobotIndex ControlledRobotIndex(const Scenario& scenario, int id,
                    "' is a scripted robot: " + scripted_reason;
   } else {
     result.index = index;
+  }
+  return result;
+}
+
+RobotIndices ControlledRobotIndices(const Scenario& scenario, const std::vector<int>& ids,
+                                    const std::string& scripted_reason) {
+  std::vector<int> sorted = ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end()) {
+    return {{}, "robot id " + std::to_string(*twice) + " is listed twice"};
+  }
+  RobotIndices result;
+  for (int id : ids) {
+    const RobotIndex one = ControlledRobotIndex(scenario, id, scripted_reason);
+    if (!one.index) return {{}, one.error};
+    result.indices.push_back(*one.index);
   }
   return result;
 }

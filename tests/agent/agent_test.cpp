@@ -1,15 +1,19 @@
 // swarm-agent, run as the real binary against a test world (tests/support/test_world.hpp).
-// DDS domains 140-146, one per test.
+// DDS domains 140-148, one per test.
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "support/child.hpp"
 #include "support/process.hpp"
 #include "support/test_world.hpp"
+#include "swarm/runtime/estop.hpp"
 
 namespace swarm::testing {
 namespace {
@@ -20,11 +24,15 @@ const std::string kExp1 = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment
 const std::string kExp2 = std::string(SWARM_SOURCE_DIR) + "/scenarios/experiment2.yaml";
 const std::string kAgent = Program("swarm-agent");
 
-std::vector<std::string> AgentArgs(int domain, int id, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a{kAgent, "--domain", std::to_string(domain), "--id",
-                             std::to_string(id)};
+/// `ids`: one id, or a list as --id takes it ("1-3").
+std::vector<std::string> AgentArgs(int domain, const std::string& ids,
+                                   std::vector<std::string> extra = {}) {
+  std::vector<std::string> a{kAgent, "--domain", std::to_string(domain), "--id", ids};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
+}
+std::vector<std::string> AgentArgs(int domain, int id, std::vector<std::string> extra = {}) {
+  return AgentArgs(domain, std::to_string(id), std::move(extra));
 }
 
 void ExpectCommandEq(const swarm_msg_Command& got, const Command& want) {
@@ -46,6 +54,88 @@ TEST(SwarmAgent, ScriptedIdExitsTwo) {
   const ProcessResult r = RunCommand(kAgent + " --domain 141 --id 4 --scenario " + kExp1);
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("scripted robot"), std::string::npos) << r.output;
+}
+
+TEST(SwarmAgent, BadIdListsExitTwoNamingTheFault) {
+  const struct {
+    const char* ids;
+    const char* message;
+  } cases[] = {{"1,1", "robot id 1 is listed twice"},
+               {"1-x", "robot ids '1-x': '1-x' is neither an id"},
+               {"3-1", "the range '3-1' goes down"},
+               {"1-5", "robot id 5 is not a robot of scenario 'experiment2'"}};
+  for (const auto& c : cases) {
+    const ProcessResult r =
+        RunCommand(kAgent + " --domain 141 --id " + c.ids + " --scenario " + kExp2);
+    EXPECT_EQ(r.exit_code, 2) << c.ids << ": " << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.ids << ": " << r.output;
+  }
+}
+
+// One process for robots 1-3 (of 4): each tick, one command per robot, each exactly the core's
+// (as a process of its own would send it); an emergency stop of robot 2 zeroes robot 2 alone.
+TEST(SwarmAgent, OneProcessAnswersEachTickForEachOfItsRobots) {
+  TestWorld world(147, kExp2);
+  const auto dir = TestDir("agent_several");
+  const auto log = dir / "agent.log";
+  Child several("agent", AgentArgs(147, "1-3", {"--stale-after", "5"}), log);
+  ASSERT_TRUE(world.WaitForAgent(log)) << ReadText(log);
+  ASSERT_TRUE(world.command_reader.wait_for_publications(3, 20s)) << ReadText(log);
+  EXPECT_TRUE(WaitForText(log, "agent for robots 1-3 of 'experiment2' started", 3000ms))
+      << ReadText(log);
+  runtime::Bus issuer_bus(world.bus.participant().domain());
+  runtime::StopLatch issuer(issuer_bus, "");
+  const std::vector<int> ids{1, 2, 3};
+  const auto ticks = ReferencePoses(world.scenario, 20);
+  // The command of robot `id` for tick k, once all three have arrived.
+  auto answers = [&](std::uint64_t k) {
+    std::vector<std::optional<swarm_msg_Command>> got(ids.size());
+    auto all = [&] {
+      for (std::size_t r = 0; r < ids.size(); ++r) {
+        for (const auto& c : world.received) {
+          if (c.robot_id == ids[r] && c.tick == k) got[r] = c;
+        }
+      }
+      return std::all_of(got.begin(), got.end(), [](const auto& c) { return c.has_value(); });
+    };
+    world.WaitCommand([&](const swarm_msg_Command&) { return all(); });
+    return got;
+  };
+  constexpr std::uint64_t kStopAt = 10;
+  for (std::uint64_t k = 0; k < ticks.size(); ++k) {
+    if (k == kStopAt) {
+      runtime::StopState stop;
+      stop.sequence = 1;
+      stop.engaged = true;
+      stop.robot_ids = {2};
+      stop.issuer = "agent_test";
+      issuer.Publish(stop);
+      ASSERT_TRUE(WaitForText(log, "emergency stop of robot 2", 5000ms)) << ReadText(log);
+    }
+    world.PublishTick(k, ticks[k]);
+    const auto got = answers(k);
+    for (std::size_t r = 0; r < ids.size(); ++r) {
+      ASSERT_TRUE(got[r]) << "no command for robot " << ids[r] << " at tick " << k << "\n"
+                          << ReadText(log);
+      const Command want = world.Expected(*world.scenario.IndexOf(ids[r]), ticks[k]);
+      if (k >= kStopAt && ids[r] == 2) {
+        EXPECT_TRUE(IsZero(*got[r])) << "tick " << k;
+      } else {
+        ASSERT_FALSE(IsZero(want)) << "robot " << ids[r] << " tick " << k;
+        ExpectCommandEq(*got[r], want);
+      }
+    }
+  }
+  // One answer per robot and tick, and for robot 2 the zero it sent on receipt of the stop.
+  for (int id : ids) {
+    const auto n = std::count_if(world.received.begin(), world.received.end(),
+                                 [&](const swarm_msg_Command& c) { return c.robot_id == id; });
+    EXPECT_EQ(static_cast<std::size_t>(n), ticks.size() + (id == 2 ? 1 : 0)) << "robot " << id;
+  }
+  EXPECT_TRUE(std::none_of(world.received.begin(), world.received.end(),
+                           [](const swarm_msg_Command& c) { return c.robot_id == 4; }));
+  world.PublishRunControl(ticks.size() - 1, runtime::RunState::kFinished);
+  EXPECT_EQ(WaitExit(several, 3000ms), std::optional<int>(0)) << ReadText(log);
 }
 
 // (a) PoseFrame(k) + Connectivity(k) -> exactly the core's RobotCommand for tick k.

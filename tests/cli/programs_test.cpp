@@ -105,7 +105,8 @@ TEST(EStopCommand, NoReaderExitsOneAndSaysNothingWasStopped) {
 TEST(EStopCommand, BadRobotsExitTwoNamingThem) {
   const auto r = RunCommand(Program("swarm") + " estop --domain 80 --robots 1,x");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("--robots 1,x"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--robots: robot ids '1,x': 'x' is neither an id"), std::string::npos)
+      << r.output;
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // A lockstep run of every shipped scenario (a scheduled one, experiment2_reform, included) as
 // separate processes (`swarm run --lockstep`) writes the log.csv `swarm sim` writes, byte for byte
 // (every tick, every column: poses, v, omega, lambda2, D), and so the in-process reference runner's
-// trajectory at every tick.
+// trajectory at every tick. So does a run whose agent processes control several robots each
+// (`--robots-per-agent`), in chunks that divide the robots evenly or not.
 
 #include <gtest/gtest.h>
 
@@ -21,8 +22,11 @@ namespace fs = std::filesystem;
 struct LockstepCase {
   std::string scenario;
   int domain;
+  int robots_per_agent = 1;
   /// GoogleTest prints parameters in test listings: the name, not the bytes.
-  friend void PrintTo(const LockstepCase& c, std::ostream* os) { *os << c.scenario; }
+  friend void PrintTo(const LockstepCase& c, std::ostream* os) {
+    *os << c.scenario << " (" << c.robots_per_agent << " robots per agent)";
+  }
 };
 
 class LockstepMatchesReference : public ::testing::TestWithParam<LockstepCase> {};
@@ -35,10 +39,18 @@ TEST_P(LockstepMatchesReference, EveryTickAndColumnAsSwarmSim) {
   const std::string file = std::string(SWARM_SOURCE_DIR) + "/scenarios/" + c.scenario + ".yaml";
   const auto r =
       testing::RunCommand(testing::Program("swarm") + " run " + file + " --out " + out.string() +
-                          " --lockstep --domain " + std::to_string(c.domain));
+                          " --lockstep --domain " + std::to_string(c.domain) +
+                          " --robots-per-agent " + std::to_string(c.robots_per_agent));
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const Scenario s = sim::testing::Shipped(c.scenario);
+  // The processes the launcher started: one agent per chunk of robots_per_agent robots.
+  std::size_t agent_logs = 0;
+  for (const auto& e : fs::directory_iterator(out / "processes")) {
+    if (e.path().filename().string().starts_with("agent-")) ++agent_logs;
+  }
+  const std::size_t per = static_cast<std::size_t>(c.robots_per_agent);
+  EXPECT_EQ(agent_logs, (s.robots.size() + per - 1) / per);
   const sim::testing::Run reference = sim::testing::RunAll(s);
   const testing::CsvLog log = testing::ReadCsvLog((out / "log.csv").string());
   ASSERT_EQ(log.rows.size(), reference.records.size());
@@ -79,8 +91,14 @@ INSTANTIATE_TEST_SUITE_P(
                       LockstepCase{"experiment2", 163}, LockstepCase{"experiment3", 164},
                       LockstepCase{"experiment4", 165}, LockstepCase{"crossing", 166},
                       LockstepCase{"disconnected_goals", 167},
-                      LockstepCase{"experiment2_reform", 226}),
-    [](const auto& info) { return info.param.scenario; });
+                      LockstepCase{"experiment2_reform", 226}, LockstepCase{"experiment2", 220, 2},
+                      LockstepCase{"crossing", 227, 4}, LockstepCase{"experiment2_reform", 229, 4}),
+    [](const auto& info) {
+      return info.param.scenario +
+             (info.param.robots_per_agent == 1
+                  ? ""
+                  : "_" + std::to_string(info.param.robots_per_agent) + "_per_agent");
+    });
 
 }  // namespace
 }  // namespace swarm

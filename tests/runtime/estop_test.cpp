@@ -67,15 +67,6 @@ TEST(EStop, SequencesOrderAfterTheCurrentAndByTime) {
   EXPECT_FALSE(zero.NewerThan(StopState{}));  // "no stop known" never replaces anything
 }
 
-TEST(EStop, ParsesRobotIds) {
-  EXPECT_EQ(ParseRobotIds("1,2,5"), (Ids{1, 2, 5}));
-  EXPECT_EQ(ParseRobotIds("5,1,5"), (Ids{1, 5}));
-  EXPECT_EQ(ParseRobotIds("0"), (Ids{0}));
-  for (const char* bad : {"", ",", "1,", ",1", "1,,2", "a", "1 2", "-1", "1;2", "99999999999"}) {
-    EXPECT_FALSE(ParseRobotIds(bad)) << bad;
-  }
-}
-
 /// Polls `latch` until `done()` or 10 s.
 template <class F>
 bool PollUntil(StopLatch& latch, F&& done) {

@@ -193,6 +193,24 @@ TEST(Ready, TheWorldSeesWhoIsReadyAndTheRecordersProgress) {
   }));
 }
 
+// An agent process of several robots announces each of them (one instance per robot on one
+// writer); a board that joins after the announcement still gets every one (transient-local).
+TEST(Ready, OneAnnouncerOfSeveralRobotsIsEachOfThemReady) {
+  Bus peer(89);
+  Scenario s;
+  for (int id = 1; id <= 5; ++id) s.robots.push_back(RobotSpec{id, {}, {}, {}});
+  ReadyAnnouncer agents(peer, {{kRoleAgent, 2}, {kRoleAgent, 3}, {kRoleAgent, 5}});
+  agents.Poll(1, true);
+  EXPECT_TRUE(agents.announced());
+  Bus world(peer.participant().domain());
+  ReadyBoard board(world);
+  const std::vector<ReadyKey> want{{kRoleCoordinator, -1}, {kRoleAgent, 1}, {kRoleAgent, 4}};
+  ASSERT_TRUE(Eventually([&] {
+    board.Take();
+    return board.Missing(ExpectedReady(s, /*recorder=*/false)) == want;
+  })) << DescribeKeys(board.Missing(ExpectedReady(s, false)));
+}
+
 /// A scenario of two robots, 100 Hz, `ticks` ticks.
 Scenario TwoRobots(std::int64_t ticks) {
   Scenario s;

@@ -56,9 +56,6 @@ struct StopRequest {
 /// error says so): the stop does not know the scenario's ids.
 std::variant<StopState, std::string> NextStop(const StopState& current, const StopRequest& request);
 
-/// Parses "1,2,5" (ids >= 0, at least one) into ascending distinct ids; nullopt when malformed.
-std::optional<std::vector<std::int32_t>> ParseRobotIds(const std::string& text);
-
 /// A process's hold on swarm/estop: a reader, and a writer that re-publishes every state it
 /// adopts (and, from the start, the state it knows, so readers know there is a holder). Attach
 /// reader() to the loop's waitset so a stop wakes it at once. Move-only.

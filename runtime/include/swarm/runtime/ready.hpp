@@ -36,10 +36,14 @@ struct ReadyKey {
 /// robot, and the recorder if `recorder`.
 std::vector<ReadyKey> ExpectedReady(const Scenario& scenario, bool recorder);
 
-/// A process's side of the handshake. Move-only (owns its writer).
+/// A process's side of the handshake, for one key or several (an agent process that controls
+/// several robots announces each of them, one instance each on one writer). Move-only (owns
+/// its writer).
 class ReadyAnnouncer {
  public:
   ReadyAnnouncer(Bus& bus, ReadyKey key);
+  /// `keys` must not be empty.
+  ReadyAnnouncer(Bus& bus, std::vector<ReadyKey> keys);
 
   /// Call from the process loop with `matched`: whether every reader the process needs has
   /// matched its writers on the reader's side (Reader::matched_publications). While true,
@@ -58,7 +62,7 @@ class ReadyAnnouncer {
   void Publish();
 
   dds::Writer<swarm_msg_Ready> writer_;
-  ReadyKey key_;
+  std::vector<ReadyKey> keys_;
   std::int64_t last_ns_ = 0;
   bool settled_ = false;
   std::int64_t through_tick_ = -1;

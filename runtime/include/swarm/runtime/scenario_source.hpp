@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/core/scenario.hpp"
 #include "swarm/msg/messages.hpp"
@@ -34,5 +35,14 @@ struct RobotIndex {
 };
 RobotIndex ControlledRobotIndex(const Scenario& scenario, int id,
                                 const std::string& scripted_reason);
+
+/// ControlledRobotIndex for each of `ids`, in order: all their indices, or the first error (an
+/// id listed twice is one).
+struct RobotIndices {
+  std::vector<int> indices;
+  std::string error;
+};
+RobotIndices ControlledRobotIndices(const Scenario& scenario, const std::vector<int>& ids,
+                                    const std::string& scripted_reason);
 
 }  // namespace swarm::runtime
