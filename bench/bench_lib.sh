@@ -2,7 +2,8 @@
 # Shared by the runtime benchmarks (bench/runtime_bench.sh, bench/tick_profile.sh); sourced, not
 # run. Needs REPO (the repository root). Sets CYCLONEDDS_URI (loopback only, plus DDS_TAG and
 # CYCLONE_EXTRA) and gives the process bookkeeping: spawn, stop_pids, cleanup (trap EXIT),
-# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, gen_scenario (needs BIN), bench_args, and
+# wait_exit, loadavg, cpu_busy, wait_quiet, now_s, gen_scenario (needs BIN), bench_args, the
+# agents of a run (per_agent_arg, spawn_agents, peers_flags: PER_AGENT robots a process), and
 # the DDS floor: ddsperf_baseline (Cyclone's ddsperf) and ddsping_after (our DDS layer).
 
 # bench_args SCRIPT ARG: for -h/--help prints SCRIPT's header comment (up to `set -euo`) and
@@ -115,6 +116,43 @@ wait_quiet() {
   echo "$busy"
 }
 now_s() { date +%s.%N; }
+
+# per_agent_arg NAME: checks PER_AGENT (robots per agent process, default 1) for script NAME.
+per_agent_arg() {
+  PER_AGENT=${PER_AGENT:-1}
+  [[ $PER_AGENT =~ ^[1-9][0-9]*$ ]] || { echo "$1: PER_AGENT must be a count >= 1, not '$PER_AGENT'" >&2; exit 2; }
+}
+# spawn_agents DIR DOMAIN N [FLAG...]: the agents of robots 1..N of DIR/scenario.yaml, PER_AGENT
+# robots a process (`swarm-agent --id A-B`, as `swarm run --robots-per-agent`), each logging to
+# DIR/agent-A.log (A its first robot) and with the flags of `sec agent-A` when the script
+# defines sec. Sets FIRST_AGENT (the first one's pid), AGENT_PROCS (their count) and
+# AGENT_NAMES (agentA=PID each).
+spawn_agents() {
+  local dir=$1 dom=$2 n=$3 first last ids
+  shift 3
+  FIRST_AGENT=""
+  AGENT_PROCS=0
+  AGENT_NAMES=()
+  for ((first = 1; first <= n; first += PER_AGENT)); do
+    last=$((first + PER_AGENT - 1))
+    ((last > n)) && last=$n
+    ids=$first
+    ((last > first)) && ids=$first-$last
+    SEC=()
+    declare -F sec >/dev/null && sec "agent-$first"
+    spawn "$dir/agent-$first.log" "$BIN/swarm-agent" --domain "$dom" --scenario "$dir/scenario.yaml" --id "$ids" "$@" "${SEC[@]}"
+    [[ -z $FIRST_AGENT ]] && FIRST_AGENT=$LAST_PID
+    AGENT_PROCS=$((AGENT_PROCS + 1))
+    AGENT_NAMES+=("agent$first=$LAST_PID")
+  done
+}
+# peers_flags OTHERS: PEERS = the simworld flags for how many pose readers to wait for: OTHERS
+# (the coordinator, the recorder) plus the agent processes of the last spawn_agents; none when
+# each robot has its own (simworld's default counts one per robot).
+peers_flags() {
+  PEERS=()
+  ((PER_AGENT == 1)) || PEERS=(--peers $(($1 + AGENT_PROCS)))
+}
 
 # ---- scenarios -----------------------------------------------------------------------------
 # N single integrators on a square grid, 0.9 m apart (connected: rho2 = 2.3 m, and > r apart),

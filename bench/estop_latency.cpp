@@ -214,7 +214,7 @@ std::optional<Samples> MeasureNetns(const fs::path& bin, const fs::path& dir, in
     const std::string host = "robot" + std::to_string(id);
     swarm::deploy::ProcessSpec driver;
     driver.kind = swarm::deploy::ProcessSpec::Kind::kDriver;
-    driver.id = id;
+    driver.ids = {id};
     d.hosts.push_back({host, lab.Address(host), "net0", 0, {driver}});
   }
   for (const auto& h : d.hosts) {

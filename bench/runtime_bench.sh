@@ -27,7 +27,9 @@
 # '<CycloneDDS><Domain><Internal>...</Internal></Domain></CycloneDDS>', merged after the loopback
 # file for every process of the run and for ddsperf alike; recorded in results.txt), LOOPBACK_XML
 # (the loopback file; default deploy/cyclonedds-loopback.xml of this checkout: give another
-# checkout's to measure its binaries with the configuration they shipped with).
+# checkout's to measure its binaries with the configuration they shipped with), PER_AGENT (robots
+# per agent process, default 1: `swarm-agent --id A-B`, as `swarm run --robots-per-agent`; not
+# with SECURE).
 # Before each case it waits (up to QUIET_WAIT s, default 120) until other processes use < 15 %
 # CPU, and records that figure. Needs jq; ddsperf (cyclonedds-tools) is optional (without it the
 # ratio columns are "-"). All DDS traffic is pinned to loopback.
@@ -45,6 +47,9 @@ SWARM_RUN=${SWARM_RUN:-1}
 SECURE=${SECURE:-}
 [[ -z $SECURE || $SECURE == sign || $SECURE == encrypt ]] ||
   { echo "runtime_bench: SECURE must be sign or encrypt, not '$SECURE'" >&2; exit 2; }
+per_agent_arg runtime_bench
+[[ -z $SECURE || $PER_AGENT == 1 ]] ||
+  { echo "runtime_bench: SECURE needs PER_AGENT=1 (a keystore has one identity per robot's agent)" >&2; exit 2; }
 OUT=${OUT:-$(mktemp -d /tmp/swarm-runtime-bench.XXXXXX)}
 mkdir -p "$OUT"
 
@@ -140,6 +145,7 @@ cpu_s() {
   echo "work directory: $OUT"
   echo "CYCLONEDDS_URI: $CYCLONEDDS_URI"
   echo "protection of the runtime's processes: ${SECURE:-plain (not secured)}"
+  echo "robots per agent process: $PER_AGENT"
 } | tee "$OUT/results.txt"
 
 # The DDS floor at the start, before any of our processes run (the lockstep rows' baseline).
@@ -167,17 +173,14 @@ for n in $RT_SIZES; do
   sec coordinator
   spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$dom" --scenario "$dir/scenario.yaml" "${SEC[@]}"
   coord=$LAST_PID
-  first_agent=""
-  for id in $(seq 1 "$n"); do
-    sec "agent-$id"
-    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$dom" --scenario "$dir/scenario.yaml" --id "$id" "${SEC[@]}"
-    [[ -z $first_agent ]] && first_agent=$LAST_PID
-  done
-  sleep $((2 + n / 16))
+  spawn_agents "$dir" "$dom" "$n"
+  first_agent=$FIRST_AGENT
+  peers_flags 1  # the coordinator
+  sleep $((2 + n / 16 / PER_AGENT))
   sec simworld
   t_world=$(now_s)
   spawn "$dir/simworld.log" "$BIN/swarm-simworld" --domain "$dom" --scenario "$dir/scenario.yaml" \
-    --no-recorder --latency-out "$dir/latency.json" "${SEC[@]}"
+    --no-recorder --latency-out "$dir/latency.json" "${PEERS[@]}" "${SEC[@]}"
   world=$LAST_PID
   start_sampler "$dir/rss.txt" agent1="$first_agent" coordinator="$coord" simworld="$world"
   discovery=$(ready_after "$dir/simworld.log" "$t_world" 30)
@@ -232,13 +235,11 @@ for n in $LS_SIZES; do
   make_keys "$dir"
   sec coordinator
   spawn "$dir/coordinator.log" "$BIN/swarm-coordinator" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --lockstep "${SEC[@]}"
-  for id in $(seq 1 "$n"); do
-    sec "agent-$id"
-    spawn "$dir/agent-$id.log" "$BIN/swarm-agent" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --id "$id" --lockstep "${SEC[@]}"
-  done
+  spawn_agents "$dir" "$ls_dom" "$n" --lockstep
+  peers_flags 1
   sec simworld
   spawn "$dir/simworld.log" "$BIN/swarm-simworld" --domain "$ls_dom" --scenario "$dir/scenario.yaml" --lockstep \
-    --no-recorder --wait-peers 60 --latency-out "$dir/latency.json" "${SEC[@]}"
+    --no-recorder --wait-peers 60 --latency-out "$dir/latency.json" "${PEERS[@]}" "${SEC[@]}"
   world=$LAST_PID
   if ! wait_exit "$world" $((dur * 3 + 90)); then
     echo "runtime_bench: lockstep simworld (N = $n) did not end in time" >&2

@@ -12,7 +12,7 @@
 # Usage: bench/tick_profile.sh [-h|--help] [BUILD_DIR]   (default: build; programs in BUILD_DIR/bin)
 # Environment: N (default 4), RUN_S (run length, default 14), WARMUP_S (default 4), WINDOW_S
 # (default 5), DOMAIN (default 70), RECORDER (default 1; 0: without it, simworld --no-recorder),
-# PERF (none, record, sched; default none), OUT (default a new /tmp/swarm-tick-profile.*), DDS_TAG, CYCLONE_EXTRA
+# PERF (none, record, sched; default none), PER_AGENT (robots per agent process, default 1), OUT (default a new /tmp/swarm-tick-profile.*), DDS_TAG, CYCLONE_EXTRA
 # (as bench/runtime_bench.sh). All DDS traffic is pinned to loopback.
 set -euo pipefail
 
@@ -21,6 +21,7 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 source "$REPO/bench/bench_lib.sh"
 bench_args "${BASH_SOURCE[0]}" "${1:-}"  # BUILD, BIN
 N=${N:-4}
+per_agent_arg tick_profile
 RUN_S=${RUN_S:-14}
 WARMUP_S=${WARMUP_S:-4}
 WINDOW_S=${WINDOW_S:-5}
@@ -72,14 +73,13 @@ fi
 spawn "$OUT/coordinator.log" "$BIN/swarm-coordinator" --domain "$DOMAIN" --scenario "$OUT/scenario.yaml"
 coord=$LAST_PID
 names+=("coordinator=$coord")
-for id in $(seq 1 "$N"); do
-  spawn "$OUT/agent-$id.log" "$BIN/swarm-agent" --domain "$DOMAIN" --scenario "$OUT/scenario.yaml" --id "$id"
-  names+=("agent$id=$LAST_PID")
-  [[ $id == 1 ]] && agent1=$LAST_PID
-done
+spawn_agents "$OUT" "$DOMAIN" "$N"
+names+=("${AGENT_NAMES[@]}")
+agent1=$FIRST_AGENT
+peers_flags $((RECORDER != 0 ? 2 : 1))  # the coordinator and the recorder
 sleep 2
 spawn "$OUT/simworld.log" "$BIN/swarm-simworld" --domain "$DOMAIN" --scenario "$OUT/scenario.yaml" \
-  --latency-out "$OUT/latency.json" "${world_flags[@]}"
+  --latency-out "$OUT/latency.json" "${world_flags[@]}" "${PEERS[@]}"
 world=$LAST_PID
 names+=("simworld=$world")
 sleep "$WARMUP_S"
@@ -110,7 +110,7 @@ busy1=$(cpu_busy)
 ticks=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.0f", (b - a) * 100 }')
 {
   echo "machine: $(lscpu | sed -n 's/^Model name:[[:space:]]*//p'), $(nproc) CPUs, $(uname -sr)"
-  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)  N = $N, recorder $RECORDER, PERF $PERF, window $ticks ticks"
+  echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)  N = $N, $PER_AGENT robot(s) per agent process, recorder $RECORDER, PERF $PERF, window $ticks ticks"
   echo "others' CPU before / after: $busy0 % / $busy1 %   load before → after: $load0 → $load1"
   echo "CYCLONEDDS_URI: $CYCLONEDDS_URI"
   echo "latency (simworld): $(jq -r '"p50 \(.p50/1000|floor) us, p99 \(.p99/1000|floor) us, missed \(.missed)"' "$OUT/latency.json")"

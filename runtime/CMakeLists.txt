@@ -18,7 +18,6 @@ add_library(swarm_runtime
   src/process_main.cpp
   src/rate_limited.cpp
   src/ready.cpp
-  src/robot_ids.cpp
   src/run_end.cpp
   src/scenario_source.cpp
   src/security_config.cpp
@@ -30,5 +29,5 @@ add_library(swarm_runtime
 add_library(swarm::runtime ALIAS swarm_runtime)
 target_include_directories(swarm_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarm_runtime
-  PUBLIC swarm::core swarm::dds swarm::idl swarm::security CLI11::CLI11
-  PRIVATE swarm::scenario swarm::config spdlog::spdlog)
+  PUBLIC swarm::core swarm::dds swarm::idl swarm::security swarm::config CLI11::CLI11
+  PRIVATE swarm::scenario spdlog::spdlog)

@@ -7,10 +7,10 @@
 #include <chrono>
 #include <string>
 
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/msg/messages.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/exit_codes.hpp"
-#include "swarm/runtime/robot_ids.hpp"
 #include "swarm/runtime/topics.hpp"
 
 namespace swarm::agent {
@@ -48,7 +48,7 @@ std::vector<runtime::ReadyKey> ReadyKeys(const std::vector<int>& ids) {
 }
 
 std::string Who(const std::vector<int>& ids) {
-  return (ids.size() == 1 ? "robot " : "robots ") + runtime::DescribeRobotIds(ids);
+  return (ids.size() == 1 ? "robot " : "robots ") + config::DescribeRobotIds(ids);
 }
 
 }  // namespace
@@ -66,8 +66,8 @@ Agent::Agent(runtime::Bus& bus, const Scenario& scenario, const std::vector<int>
       connectivity_reader_(bus.connectivity(), t::ConnectivityQos(1)),
       run_end_(bus),
       ready_(bus, ReadyKeys(IdsOf(scenario, indices))),
-      estop_(bus, "agent " + runtime::DescribeRobotIds(IdsOf(scenario, indices))),
-      updates_(bus, "agent " + runtime::DescribeRobotIds(IdsOf(scenario, indices))),
+      estop_(bus, "agent " + config::DescribeRobotIds(IdsOf(scenario, indices))),
+      updates_(bus, "agent " + config::DescribeRobotIds(IdsOf(scenario, indices))),
       waitset_(bus.participant()) {
   assert(!indices.empty());
   robots_.reserve(indices.size());

@@ -5,9 +5,9 @@
 #include <CLI/CLI.hpp>
 
 #include "agent.hpp"
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/runtime/exit_codes.hpp"
 #include "swarm/runtime/process_main.hpp"
-#include "swarm/runtime/robot_ids.hpp"
 #include "swarm/runtime/scenario_source.hpp"
 
 int main(int argc, char** argv) {
@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   const rt::ProcessSpec spec{"swarm-agent", rt::ScenarioNeed::kFileOrTopic, {}};
   return rt::ProcessMain(app, argc, argv, spec, common, [&](rt::ProcessContext& c) {
-    const rt::RobotIds parsed = rt::ParseRobotIds(ids);
+    const swarm::config::RobotIds parsed = swarm::config::ParseRobotIds(ids);
     if (!parsed.error.empty()) {
       spdlog::error("--id: {}", parsed.error);
       return rt::kExitBadInput;

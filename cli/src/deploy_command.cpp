@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "commands.hpp"
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/deploy/emit.hpp"
 #include "swarm/deploy/keys.hpp"
 #include "swarm/driver/config.hpp"
@@ -143,7 +144,7 @@ int RunDeploy(const DeployOptions& o) {
     std::string run;
     for (const deploy::ProcessSpec& p : h.run) {
       run += std::string(run.empty() ? "" : ", ") + deploy::KindName(p.kind) +
-             (p.id >= 0 ? " " + std::to_string(p.id) : "");
+             (p.ids.empty() ? "" : " " + config::DescribeRobotIds(p.ids));
     }
     std::printf("  %-12s %-15s %-8s %s\n", h.name.c_str(), h.address.c_str(), h.interface.c_str(),
                 run.c_str());

@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/runtime/bus.hpp"
 #include "swarm/runtime/clock.hpp"
 #include "swarm/runtime/estop.hpp"
 #include "swarm/runtime/peer_watch.hpp"
-#include "swarm/runtime/robot_ids.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -76,7 +76,7 @@ bool PollUntil(runtime::StopLatch& latch,
 int RunEStop(const EStopOptions& o) {
   std::vector<std::int32_t> ids;
   if (!o.robots.empty()) {
-    const runtime::RobotIds parsed = runtime::ParseRobotIds(o.robots);
+    const config::RobotIds parsed = config::ParseRobotIds(o.robots);
     if (!parsed.error.empty()) {
       std::fprintf(stderr, "swarm estop: --robots: %s (e.g. 1,2,5 or 1-16)\n",
                    parsed.error.c_str());

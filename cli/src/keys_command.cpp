@@ -1,6 +1,7 @@
 // `swarm keys`: the DDS Security keystore of a secured run (security/, runtime/access_policy).
 //   swarm keys init DIR [--org NAME] [--days N]      an identity CA and a permissions CA
 //   swarm keys issue DIR --scenario FILE [--data sign|encrypt] [--days N]
+//                    [--robots-per-agent K]
 //                                                   governance + one identity per process
 // Prints paths and subjects only: private keys are written 0600 and never printed.
 #include <cstdio>
@@ -22,6 +23,7 @@ struct KeysOptions {
   std::string data = "encrypt";
   int ca_days = security::kDefaultCaDays;
   int identity_days = security::kDefaultIdentityDays;
+  int robots_per_agent = 1;
 };
 
 int Init(const KeysOptions& o) {
@@ -36,7 +38,7 @@ int Issue(const KeysOptions& o) {
   const Scenario scenario = LoadScenarioFile(o.scenario);
   const security::Keystore store(o.dir);
   const auto ids = runtime::IssueScenarioKeys(
-      store, scenario, security::ParseDataProtection(o.data), o.identity_days);
+      store, scenario, security::ParseDataProtection(o.data), o.identity_days, o.robots_per_agent);
   std::printf("governance: %s (topic data %s)\n", store.governance().c_str(), o.data.c_str());
   for (const runtime::ProcessIdentity& id : ids) {
     std::printf("%-12s %s  %s\n", id.name.c_str(), runtime::Subject(id, scenario.name).c_str(),
@@ -81,6 +83,12 @@ CommandMain AddKeysCommand(CLI::App& app) {
       ->check(CLI::IsMember({"sign", "encrypt"}))
       ->capture_default_str();
   issue->add_option("--days", o->identity_days, "Days the identities and permissions are valid")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  issue
+      ->add_option("--robots-per-agent", o->robots_per_agent,
+                   "Agent identities for this many robots each (agent-1-16 may command robots "
+                   "1 to 16), as `swarm run --robots-per-agent`")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   return [o, init, issue]() -> int {

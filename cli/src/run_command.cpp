@@ -28,7 +28,6 @@
 // after the run ends) and prints its URL.
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -43,10 +42,10 @@
 
 #include "commands.hpp"
 #include "interrupt.hpp"
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/launch/group.hpp"
 #include "swarm/runtime/access_policy.hpp"
 #include "swarm/runtime/bus.hpp"
-#include "swarm/runtime/robot_ids.hpp"
 #include "swarm/runtime/security_config.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/scenario/load.hpp"
@@ -110,18 +109,9 @@ std::vector<Launch> Plan(const Scenario& s, const RunOptions& o, const fs::path&
   }
   plan.push_back({"recorder", consumer({bin + "swarm-recorder", "--out", out.string()})});
   plan.push_back({"coordinator", consumer({bin + "swarm-coordinator"})});
-  // The controlled robots in scenario order, robots_per_agent to a process.
-  std::vector<int> controlled;
-  for (const RobotSpec& r : s.robots) {
-    if (!r.script) controlled.push_back(r.id);
-  }
-  for (std::size_t first = 0; first < controlled.size();
-       first += static_cast<std::size_t>(o.robots_per_agent)) {
-    const auto end = controlled.begin() + static_cast<std::ptrdiff_t>(std::min(
-                                              controlled.size(), first + o.robots_per_agent));
-    const std::string ids = runtime::DescribeRobotIds(
-        std::vector<int>(controlled.begin() + static_cast<std::ptrdiff_t>(first), end));
-    plan.push_back({"agent-" + ids, consumer({bin + "swarm-agent", "--id", ids})});
+  for (const std::vector<int>& ids : runtime::AgentGroups(s, o.robots_per_agent)) {
+    plan.push_back({runtime::AgentName(ids),
+                    consumer({bin + "swarm-agent", "--id", config::DescribeRobotIds(ids)})});
   }
   if (o.world == "sim") {
     std::vector<std::string> argv = {bin + "swarm-simworld", "--scenario", o.scenario};
@@ -172,13 +162,13 @@ std::string LastLine(const fs::path& p) {
 
 /// --secure: a fresh keystore OUT/keys for `scenario` (replacing an older one there), every
 /// identity of a run issued; returns its path.
-fs::path FreshKeystore(const Scenario& scenario, const fs::path& out) {
+fs::path FreshKeystore(const Scenario& scenario, int robots_per_agent, const fs::path& out) {
   const fs::path keys = fs::absolute(out / "keys");
   fs::remove_all(keys);
   const security::Keystore store(keys);
   security::InitKeystore(store, scenario.name, security::kDefaultCaDays);
   runtime::IssueScenarioKeys(store, scenario, security::DataProtection::kEncrypt,
-                             security::kDefaultIdentityDays);
+                             security::kDefaultIdentityDays, robots_per_agent);
   return keys;
 }
 
@@ -204,12 +194,6 @@ int RunDistributed(RunOptions o) {
                  "wait for commands)\n");
     return kExitBadInput;
   }
-  if (o.robots_per_agent > 1 && (o.secure || !o.keys_dir.empty())) {
-    std::fprintf(stderr,
-                 "swarm run: --robots-per-agent needs an unsecured domain: a keystore issues one "
-                 "identity per robot's agent (agent-K, allowed to command robot K only)\n");
-    return kExitBadInput;
-  }
   if (o.world != "replay" && o.speed != 1.0) {
     std::fprintf(stderr, "swarm run: --speed needs --world replay\n");
     return kExitBadInput;
@@ -219,7 +203,7 @@ int RunDistributed(RunOptions o) {
   const fs::path logs = out / "processes";
   fs::create_directories(logs);
   if (o.secure) {
-    o.keys_dir = FreshKeystore(scenario, out).string();
+    o.keys_dir = FreshKeystore(scenario, o.robots_per_agent, out).string();
     std::fprintf(stderr,
                  "swarm run: secured (topic data encrypted) with a fresh keystore in %s: one "
                  "identity per process; it holds the CA keys too (reuse it with --keys, or "
@@ -234,8 +218,23 @@ int RunDistributed(RunOptions o) {
           ? o.timeout_s
           : (o.lockstep ? 60.0 + scenario.duration_s * 2.0
                         : 30.0 + scenario.duration_s * 1.5 / (o.world == "replay" ? o.speed : 1.0));
+  const std::vector<Launch> plan = Plan(scenario, o, out);
+  // A keystore issued for another grouping (or scenario) lacks some identity: say which before
+  // anything starts.
+  if (!o.keys_dir.empty()) {
+    const security::Keystore store(o.keys_dir);
+    for (const Launch& l : plan) {
+      if (fs::exists(store.identity_dir(l.name))) continue;
+      std::fprintf(stderr,
+                   "swarm run: --keys %s has no identity '%s' (issue one for this run: swarm keys "
+                   "issue %s --scenario %s --robots-per-agent %d)\n",
+                   o.keys_dir.c_str(), l.name.c_str(), o.keys_dir.c_str(), o.scenario.c_str(),
+                   o.robots_per_agent);
+      return kExitBadInput;
+    }
+  }
   launch::ChildGroup group;
-  for (const Launch& l : Plan(scenario, o, out)) {
+  for (const Launch& l : plan) {
     const launch::Child& c = group.Start(l.name, l.argv, logs / (l.name + ".log"));
     std::fprintf(stderr, "swarm run: started %s (pid %d)\n", l.name.c_str(), c.pid());
   }
@@ -400,8 +399,8 @@ CommandMain AddRunCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--robots-per-agent", opt->robots_per_agent,
                   "Robots per agent process (swarm-agent --id A-B): fewer processes and DDS "
-                  "participants for many robots on one host (docs/runtime.md); not with --keys "
-                  "or --secure")
+                  "participants for many robots on one host (docs/runtime.md); --keys needs "
+                  "identities issued with the same --robots-per-agent")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--timeout", opt->timeout_s,

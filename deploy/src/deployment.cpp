@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/scenario/load.hpp"
 
 namespace swarm::deploy {
@@ -189,7 +190,13 @@ class Parser {
     allow("config", has_config);
     allow("out", p.kind == Kind::kRecorder);
     allow("strength", p.kind == Kind::kCoordinator);
-    if (has_id) p.id = reader_.Int(node["id"], field + ".id");
+    if (p.kind == Kind::kDriver) p.ids = {reader_.Int(node["id"], field + ".id")};
+    if (p.kind == Kind::kAgent) {
+      const YAML::Node id = node["id"];
+      const config::RobotIds parsed = config::ParseRobotIds(reader_.String(id, field + ".id"));
+      if (!parsed.error.empty()) reader_.Fail(id, field + ".id", config::Render(id), parsed.error);
+      p.ids = parsed.ids;
+    }
     if (has_config) p.config = File(node["config"], field + ".config");
     if (node["out"]) p.out = Word(node["out"], field + ".out");
     if (p.kind == Kind::kRecorder && p.out.empty()) p.out = "run";
@@ -219,23 +226,27 @@ class Parser {
           reader_.Fail(node, f + ".strength", std::to_string(p.strength),
                        "two coordinators with one strength: give the standby a lower one");
         }
-        if (p.kind == Kind::kAgent || p.kind == Kind::kDriver) {
+        for (int id : p.ids) {
+          // A list names the robot at fault; a single id is the value itself.
+          const std::string value = config::Render(node["id"]);
+          const std::string robot_of =
+              p.ids.size() > 1 ? "robot " + std::to_string(id) + " " : std::string();
           const auto robot = std::find_if(d.scenario.robots.begin(), d.scenario.robots.end(),
-                                          [&](const RobotSpec& r) { return r.id == p.id; });
+                                          [&](const RobotSpec& r) { return r.id == id; });
           if (robot == d.scenario.robots.end()) {
-            reader_.Fail(node["id"], f + ".id", std::to_string(p.id),
-                         "is not a robot of the scenario " + d.scenario_file.string());
+            reader_.Fail(node["id"], f + ".id", value,
+                         robot_of + "is not a robot of the scenario " + d.scenario_file.string());
           }
           if (p.kind == Kind::kAgent && robot->script) {
-            reader_.Fail(node["id"], f + ".id", std::to_string(p.id),
-                         "is a scripted robot: it has no agent");
+            reader_.Fail(node["id"], f + ".id", value,
+                         robot_of + "is a scripted robot: it has no agent");
           }
           auto& seen = p.kind == Kind::kAgent ? agents : drivers;
-          if (seen.contains(p.id)) {
-            reader_.Fail(node["id"], f + ".id", std::to_string(p.id),
-                         std::string("has a second ") + KindName(p.kind));
+          if (seen.contains(id)) {
+            reader_.Fail(node["id"], f + ".id", value,
+                         robot_of + "has a second " + KindName(p.kind));
           }
-          seen[p.id] = static_cast<int>(h);
+          seen[id] = static_cast<int>(h);
         }
       }
     }
@@ -297,7 +308,7 @@ const char* KindName(Kind kind) {
 
 std::string ProcessName(const ProcessSpec& p) {
   std::string name = KindName(p.kind);
-  if (p.id >= 0) name += "-" + std::to_string(p.id);
+  if (!p.ids.empty()) name += "-" + config::DescribeRobotIds(p.ids);
   if (p.kind == Kind::kCoordinator && p.strength != 100) name += "-" + std::to_string(p.strength);
   return name;
 }

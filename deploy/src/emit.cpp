@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "swarm/config/robot_ids.hpp"
+
 namespace swarm::deploy {
 namespace {
 
@@ -81,7 +83,7 @@ std::string CommentSafe(const std::string& s) {
 }
 
 std::string ConfigFileName(const ProcessSpec& p) {
-  return p.kind == Kind::kMocap ? "mocap.yaml" : "driver-" + std::to_string(p.id) + ".yaml";
+  return p.kind == Kind::kMocap ? "mocap.yaml" : "driver-" + std::to_string(p.ids.at(0)) + ".yaml";
 }
 
 /// How many processes read swarm/pose (the world waits for them) and write swarm/command.
@@ -89,7 +91,7 @@ std::pair<int, int> PoseReadersAndCommandWriters(const Deployment& d) {
   int readers = 0, writers = 0;
   for (const HostSpec& h : d.hosts) {
     for (const ProcessSpec& p : h.run) {
-      if (p.kind == Kind::kAgent) ++writers;
+      if (p.kind == Kind::kAgent) writers += static_cast<int>(p.ids.size());  // one per robot
       if (p.kind != Kind::kSimworld && p.kind != Kind::kMocap) ++readers;
     }
   }
@@ -145,13 +147,13 @@ std::vector<Arg> Arguments(const Deployment& d, const ProcessSpec& p, bool secur
       a.insert(a.end(), {{"--scenario-wait", false},
                          {wait, false},
                          {"--id", false},
-                         {std::to_string(p.id), false}});
+                         {config::DescribeRobotIds(p.ids), false}});
       break;
     case Kind::kDriver:
       a.insert(a.end(), {{"--scenario-wait", false},
                          {wait, false},
                          {"--id", false},
-                         {std::to_string(p.id), false},
+                         {std::to_string(p.ids.at(0)), false},
                          {"--config", false},
                          {ConfigFileName(p), true}});
       break;

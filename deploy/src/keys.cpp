@@ -39,7 +39,7 @@ std::vector<runtime::ProcessIdentity> DeploymentIdentities(const Deployment& d) 
   std::vector<runtime::ProcessIdentity> ids;
   for (const HostSpec& h : d.hosts) {
     for (const ProcessSpec& p : h.run) {
-      ids.push_back({ProcessName(p), RoleOf(p.kind), p.id, h.name});  // id: agents, drivers
+      ids.push_back({ProcessName(p), RoleOf(p.kind), p.ids, h.name});  // ids: agents, drivers
     }
   }
   return ids;

@@ -1,5 +1,8 @@
 #include "swarm/runtime/access_policy.hpp"
 
+#include <cassert>
+
+#include "swarm/config/robot_ids.hpp"
 #include "swarm/runtime/topics.hpp"
 
 namespace swarm::runtime {
@@ -12,6 +15,13 @@ namespace {
 TopicGrant Default(std::vector<std::string> topics) { return {std::move(topics), {"*"}}; }
 
 TopicGrant Commands(const std::string& partition) { return {{t::kCommand}, {partition}}; }
+
+/// swarm/command in the partitions of `robot_ids` (robot-K each).
+TopicGrant Commands(const std::vector<int>& robot_ids) {
+  TopicGrant grant{{t::kCommand}, {}};
+  for (int id : robot_ids) grant.partitions.push_back(t::CommandPartition(id));
+  return grant;
+}
 
 }  // namespace
 
@@ -35,7 +45,7 @@ security::Grants GrantsFor(const ProcessIdentity& id) {
       return {{Default({t::kConnectivity, t::kReady, t::kUpdate, t::kUpdateStatus})},
               {Default({t::kPose, t::kUpdateRequest, t::kUpdate}), latched}};
     case Role::kAgent:
-      return {{Commands(t::CommandPartition(id.robot_id)), Default({t::kReady}), stop},
+      return {{Commands(id.robot_ids), Default({t::kReady}), stop},
               {Default({t::kPose, t::kConnectivity, t::kUpdate}), latched, stop}};
     case Role::kRecorder:
       return {{Default({t::kReady}), stop},
@@ -44,8 +54,7 @@ security::Grants GrantsFor(const ProcessIdentity& id) {
                         t::kUpdate}),
                stop}};
     case Role::kDriver:
-      return {{stop},
-              {Commands(t::CommandPartition(id.robot_id)), Default({t::kPose}), latched, stop}};
+      return {{stop}, {Commands(id.robot_ids), Default({t::kPose}), latched, stop}};
     case Role::kLauncher:
       return {{Default({t::kRunControl})}, {Default({t::kPose}), latched}};
     case Role::kEstop:  // the operator's tools: swarm estop and swarm set
@@ -59,7 +68,24 @@ security::Grants GrantsFor(const ProcessIdentity& id) {
   return {};
 }
 
-std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario) {
+std::vector<std::vector<int>> AgentGroups(const Scenario& scenario, int robots_per_agent) {
+  assert(robots_per_agent >= 1);
+  std::vector<std::vector<int>> groups;
+  for (const RobotSpec& r : scenario.robots) {
+    if (r.script) continue;
+    if (groups.empty() || groups.back().size() == static_cast<std::size_t>(robots_per_agent)) {
+      groups.emplace_back();
+    }
+    groups.back().push_back(r.id);
+  }
+  return groups;
+}
+
+std::string AgentName(const std::vector<int>& ids) {
+  return "agent-" + config::DescribeRobotIds(ids);
+}
+
+std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario, int robots_per_agent) {
   std::vector<ProcessIdentity> ids = {{"simworld", Role::kWorld},
                                       {"mocap", Role::kWorld},
                                       {"coordinator", Role::kCoordinator},
@@ -67,11 +93,11 @@ std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario) {
                                       {"launcher", Role::kLauncher},
                                       {"estop", Role::kEstop},
                                       {"view", Role::kViewer}};
-  for (const RobotSpec& r : scenario.robots) {
-    if (!r.script) ids.push_back({"agent-" + std::to_string(r.id), Role::kAgent, r.id});
+  for (const std::vector<int>& group : AgentGroups(scenario, robots_per_agent)) {
+    ids.push_back({AgentName(group), Role::kAgent, group});
   }
   for (const RobotSpec& r : scenario.robots) {
-    ids.push_back({"driver-" + std::to_string(r.id), Role::kDriver, r.id});
+    ids.push_back({"driver-" + std::to_string(r.id), Role::kDriver, {r.id}});
   }
   return ids;
 }
@@ -90,8 +116,9 @@ security::Validity IssueKeys(const security::Keystore& store,
 
 std::vector<ProcessIdentity> IssueScenarioKeys(const security::Keystore& store,
                                                const Scenario& scenario,
-                                               security::DataProtection data, int days) {
-  const std::vector<ProcessIdentity> ids = ScenarioIdentities(scenario);
+                                               security::DataProtection data, int days,
+                                               int robots_per_agent) {
+  const std::vector<ProcessIdentity> ids = ScenarioIdentities(scenario, robots_per_agent);
   IssueKeys(store, ids, scenario.name, data, days);
   return ids;
 }

@@ -103,14 +103,8 @@ TEST(SwarmSim, MissingArgumentsAreBadInput) {
   EXPECT_EQ(RunCommand(Program("swarm") + " fly").exit_code, 2);
 }
 
-TEST(SwarmRun, RobotsPerAgentNeedsAPositiveCountAndAnUnsecuredDomain) {
+TEST(SwarmRun, RobotsPerAgentNeedsAPositiveCount) {
   const std::string out = (std::filesystem::temp_directory_path() / "swarm_run_per_agent").string();
-  const auto secured = RunCommand(Program("swarm") + " run " + kExperiment2 + " --out " + out +
-                                  " --robots-per-agent 2 --secure --domain 99");
-  EXPECT_EQ(secured.exit_code, 2) << secured.output;
-  EXPECT_NE(secured.output.find("--robots-per-agent needs an unsecured domain"), std::string::npos)
-      << secured.output;
-  EXPECT_EQ(secured.output.find("started"), std::string::npos) << "nothing may start";
   for (const char* bad : {"0", "-1", "x"}) {
     const auto r = RunCommand(Program("swarm") + " run " + kExperiment2 + " --out " + out +
                               " --robots-per-agent " + bad);

@@ -64,7 +64,7 @@ TEST(Deployment, LoadsHostsProcessesAndDefaults) {
   EXPECT_EQ(d.WorldHost().name, "base");
   EXPECT_EQ(d.MaxProcessesPerHost(), 3);
   EXPECT_EQ(d.hosts[2].run[0].kind, ProcessSpec::Kind::kAgent);
-  EXPECT_EQ(d.hosts[2].run[0].id, 2);
+  EXPECT_EQ(d.hosts[2].run[0].ids, std::vector<int>{2});
   EXPECT_EQ(d.scenario.robots.size(), 4u);
 }
 
@@ -119,6 +119,16 @@ TEST(Deployment, BadFilesNameFileLineFieldAndValue) {
        R"(hosts\[2\].run\[0\].id = 9: is not a robot of the scenario)"},
       {"second agent", replace("id: 2}", "id: 1}"),
        R"(hosts\[2\].run\[0\].id = 1: has a second agent)"},
+      {"second agent in a list", replace("id: 2}", "id: 2-3}"),
+       R"(hosts\[3\].run\[0\].id = 3: has a second agent)"},
+      {"unknown robot in a list", replace("id: 4}", "id: 4-5}"),
+       R"(hosts\[4\].run\[0\].id = 4-5: robot 5 is not a robot of the scenario)"},
+      {"bad id list", replace("id: 2}", "id: 2-x}"),
+       R"(hosts\[2\].run\[0\].id = 2-x: robot ids '2-x': '2-x' is neither an id)"},
+      {"driver takes one id",
+       replace("{process: agent, id: 2}]",
+               "{process: agent, id: 2}, {process: driver, id: 2-3, config: lab.yaml}]"),
+       R"(hosts\[2\].run\[1\].id = 2-3: must be an integer)"},
       {"robot without agent",
        replace("[{process: agent, id: 4}]", "[{process: coordinator, strength: 50}]"),
        R"(hosts = robot 4: no host runs its agent)"},
@@ -399,7 +409,9 @@ TEST(Deployment, HostileNamesAndPathsAreQuotedAndRunOnlyTheNamedPrograms) {
 
 /// A deployment of experiment 2 (`duration_s`) with every process on one host (lo,
 /// 127.0.0.1), emitted into dir/out; returns the host's launch script, started.
-testing::Child LaunchOnLoopback(const fs::path& dir, double duration_s, int domain, bool recorder) {
+/// `agents`: the --id of each agent process (one robot each, or a list).
+testing::Child LaunchOnLoopback(const fs::path& dir, double duration_s, int domain, bool recorder,
+                                const std::vector<std::string>& agents = {"1", "2", "3", "4"}) {
   const fs::path scenario = testing::ShortScenario(dir, "experiment2", duration_s);
   std::ofstream yaml(dir / "lo.yaml");
   yaml << "name: lo\nscenario: " << scenario.string() << "\ndomain: " << domain
@@ -407,7 +419,7 @@ testing::Child LaunchOnLoopback(const fs::path& dir, double duration_s, int doma
        << "    address: 127.0.0.1\n    interface: lo\n    run:\n";
   if (recorder) yaml << "      - {process: recorder, out: run}\n";
   yaml << "      - {process: coordinator}\n";
-  for (int id = 1; id <= 4; ++id) yaml << "      - {process: agent, id: " << id << "}\n";
+  for (const std::string& ids : agents) yaml << "      - {process: agent, id: " << ids << "}\n";
   yaml << "      - {process: simworld}\n";
   yaml.close();
   const auto r = RunCommand(testing::Program("swarm") + " deploy " + (dir / "lo.yaml").string() +
@@ -419,13 +431,17 @@ testing::Child LaunchOnLoopback(const fs::path& dir, double duration_s, int doma
 
 TEST(Deployment, EmittedLaunchScriptRunsAWholeDeploymentOnLoopback) {
   // The launch script alone starts and supervises every process, the run completes and the
-  // recorder writes its log.
+  // recorder writes its log. One agent process controls robots 1 and 2.
   const fs::path dir = TestDir("deploy_launch_lo");
-  testing::Child launch = LaunchOnLoopback(dir, 2.0, 221, /*recorder=*/true);
+  testing::Child launch = LaunchOnLoopback(dir, 2.0, 221, /*recorder=*/true, {"1-2", "3", "4"});
   const auto code = testing::WaitExit(launch, 60s);
   ASSERT_EQ(code, 0) << ReadText(dir / "launch.log");
   const std::string log = ReadText(dir / "launch.log");
-  for (const char* p : {"recorder", "coordinator", "agent-1", "agent-4", "simworld"}) {
+  // The world waited for 5 pose readers (recorder, coordinator, 3 agent processes) and one
+  // command writer per robot.
+  EXPECT_NE(ReadText(dir / "out" / "laptop" / "launch.sh").find("--peers 5 --command-writers 4"),
+            std::string::npos);
+  for (const char* p : {"recorder", "coordinator", "agent-1-2", "agent-4", "simworld"}) {
     EXPECT_NE(log.find(std::string("launch: ") + p + " exited with status 0"), std::string::npos)
         << p << "\n"
         << log;

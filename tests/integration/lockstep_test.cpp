@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -44,13 +45,15 @@ TEST_P(LockstepMatchesReference, EveryTickAndColumnAsSwarmSim) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 
   const Scenario s = sim::testing::Shipped(c.scenario);
-  // The processes the launcher started: one agent per chunk of robots_per_agent robots.
+  // The processes the launcher started: one agent per chunk of robots_per_agent controlled robots.
+  const auto controlled = static_cast<std::size_t>(std::count_if(
+      s.robots.begin(), s.robots.end(), [](const RobotSpec& robot) { return !robot.script; }));
   std::size_t agent_logs = 0;
   for (const auto& e : fs::directory_iterator(out / "processes")) {
     if (e.path().filename().string().starts_with("agent-")) ++agent_logs;
   }
   const std::size_t per = static_cast<std::size_t>(c.robots_per_agent);
-  EXPECT_EQ(agent_logs, (s.robots.size() + per - 1) / per);
+  EXPECT_EQ(agent_logs, (controlled + per - 1) / per);
   const sim::testing::Run reference = sim::testing::RunAll(s);
   const testing::CsvLog log = testing::ReadCsvLog((out / "log.csv").string());
   ASSERT_EQ(log.rows.size(), reference.records.size());

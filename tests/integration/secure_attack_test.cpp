@@ -127,7 +127,7 @@ TEST(SecureAttack, AnAgentWithForeignExpiredEditedOrSwappedFilesRefusesToStart) 
   const security::Keystore store(keys);
   const security::SecurityFiles files = store.files("agent-1");
   const Scenario s = LoadScenarioFile(scenario.string());
-  const runtime::ProcessIdentity agent1{"agent-1", runtime::Role::kAgent, 1};
+  const runtime::ProcessIdentity agent1{"agent-1", runtime::Role::kAgent, {1}};
   const std::string subject = runtime::Subject(agent1, s.name);
 
   // Agent 1 with `files` as they stand now; the output of a refusal.

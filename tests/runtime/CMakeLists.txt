@@ -1,6 +1,6 @@
 # swarm::runtime pieces that need no process of their own. DDS domains 81-89 (loopback).
 swarm_add_gtest(runtime_test
-  SOURCES peer_watch_test.cpp kit_test.cpp estop_test.cpp command_origin_test.cpp robot_ids_test.cpp
+  SOURCES peer_watch_test.cpp kit_test.cpp estop_test.cpp command_origin_test.cpp
           live_update_test.cpp
   LIBS swarm::runtime swarm::launch swarm::scenario
   LABELS quick

@@ -1,7 +1,7 @@
 // Who may publish what in a secured domain: the policy as data (every identity of a scenario,
 // every topic), then enforced by Cyclone's DDS Security plugins on loopback: a process may
 // create only the writers its signed permissions grant, and agent K only in robot K's command
-// partition. DDS domains 60-61.
+// partition (an agent of several robots: only in theirs). DDS domains 60-62.
 #include "swarm/runtime/access_policy.hpp"
 
 #include <gtest/gtest.h>
@@ -68,6 +68,36 @@ TEST(AccessPolicy, EachTopicHasExactlyItsRolesPublishers) {
   EXPECT_EQ(pubs.size(), 10u) << "a topic nobody expected is granted";
 }
 
+// Agents of several robots each (swarm run --robots-per-agent 3: robots 1-3, then 4): each agent
+// identity commands exactly its robots' partitions, every controlled robot is some agent's, and
+// nothing else changes.
+TEST(AccessPolicy, AnAgentOfSeveralRobotsCommandsExactlyTheirPartitions) {
+  const Scenario s = Experiment2();
+  EXPECT_EQ(AgentGroups(s, 3), (std::vector<std::vector<int>>{{1, 2, 3}, {4}}));
+  EXPECT_EQ(AgentGroups(s, 1).size(), 4u);
+  EXPECT_EQ(AgentGroups(s, 9), (std::vector<std::vector<int>>{{1, 2, 3, 4}}));
+  using Set = std::set<std::string>;
+  auto pubs = Publishers(ScenarioIdentities(s, 3));
+  EXPECT_EQ(pubs[t::kCommand], (std::map<std::string, Set>{{t::CommandPartition(1), {"agent-1-3"}},
+                                                           {t::CommandPartition(2), {"agent-1-3"}},
+                                                           {t::CommandPartition(3), {"agent-1-3"}},
+                                                           {t::CommandPartition(4), {"agent-4"}}}));
+  // Every other grant is the agents' role's, whatever their names.
+  auto single = Publishers(ScenarioIdentities(s));
+  pubs.erase(t::kCommand);
+  single.erase(t::kCommand);
+  for (auto* p : {&pubs, &single}) {
+    for (auto& [topic, partitions] : *p) {
+      for (auto& [partition, names] : partitions) {
+        Set roles;
+        for (const std::string& n : names) roles.insert(n.starts_with("agent-") ? "agent" : n);
+        names = roles;
+      }
+    }
+  }
+  EXPECT_EQ(pubs, single) << "grouping changes only who commands which robot";
+}
+
 TEST(AccessPolicy, DriversRecorderAndViewPublishNoControlTopic) {
   for (const ProcessIdentity& id : ScenarioIdentities(Experiment2())) {
     if (id.role != Role::kDriver && id.role != Role::kRecorder && id.role != Role::kViewer)
@@ -90,12 +120,14 @@ TEST(AccessPolicy, SubjectsNameProcessAndScenario) {
   EXPECT_TRUE(names.count("agent-1") && names.count("driver-4") && names.count("coordinator"));
 }
 
-/// A keystore with every identity of experiment 2, made once for the DDS tests.
+/// A keystore with every identity of experiment 2, one agent per robot and (agent-1-3) three
+/// robots per agent, made once for the DDS tests.
 const security::Keystore& Keys() {
   static const security::Keystore store = [] {
     security::Keystore s(testing::TestDir("access_policy_keys"));
     security::InitKeystore(s, "test", 10);
     IssueScenarioKeys(s, Experiment2(), security::DataProtection::kEncrypt, 5);
+    IssueScenarioKeys(s, Experiment2(), security::DataProtection::kEncrypt, 5, 3);
     return s;
   }();
   return store;
@@ -124,6 +156,20 @@ TEST(AccessPolicySecured, AgentMayPublishOnlyInItsOwnRobotsPartition) {
   EXPECT_THROW(dds::Reader<swarm_msg_Command>(topic, InPartition(t::CommandPartition(2))),
                dds::Error)
       << "an agent does not read commands";
+}
+
+TEST(AccessPolicySecured, AnAgentOfSeveralRobotsMayPublishInEachOfTheirPartitionsOnly) {
+  dds::Participant agent(62, std::nullopt, WithSecurity({}, Keys().files("agent-1-3")));
+  dds::Topic<swarm_msg_Command> topic(agent, t::kCommand, &swarm_msg_Command_desc,
+                                      t::CommandQos(1));
+  for (int id : {1, 2, 3}) {
+    EXPECT_NO_THROW(dds::Writer<swarm_msg_Command>(topic, InPartition(t::CommandPartition(id))))
+        << "robot " << id;
+  }
+  EXPECT_THROW(dds::Writer<swarm_msg_Command>(topic, InPartition(t::CommandPartition(4))),
+               dds::Error);
+  EXPECT_THROW(dds::Writer<swarm_msg_Command>(topic, t::CommandQos(16)), dds::Error)
+      << "nor the default partition";
 }
 
 TEST(AccessPolicySecured, ReadOnlyRolesCannotCreateControlWriters) {

@@ -1,5 +1,6 @@
 // The process kit's pieces that need no process of their own: the rate limiter, the latency
-// histogram, the id table, the readiness handshake and the pose intake (both on one in-process
+// histogram, the id table, the readiness handshake, the robots an agent controls and the pose
+// intake (both on one in-process
 // bus). DDS domains 86-89, loopback.
 #include <gtest/gtest.h>
 
@@ -18,6 +19,7 @@
 #include "swarm/runtime/pose_intake.hpp"
 #include "swarm/runtime/rate_limited.hpp"
 #include "swarm/runtime/ready.hpp"
+#include "swarm/runtime/scenario_source.hpp"
 #include "swarm/runtime/topics.hpp"
 #include "swarm/runtime/wire.hpp"
 
@@ -209,6 +211,27 @@ TEST(Ready, OneAnnouncerOfSeveralRobotsIsEachOfThemReady) {
     board.Take();
     return board.Missing(ExpectedReady(s, /*recorder=*/false)) == want;
   })) << DescribeKeys(board.Missing(ExpectedReady(s, false)));
+}
+
+TEST(ControlledRobotIndices, IndicesInOrderOrTheFirstReason) {
+  Scenario s;
+  s.name = "four";
+  s.robots = {RobotSpec{10, {}, {}, {}}, RobotSpec{11, {}, {}, {}},
+              RobotSpec{12, {}, {}, ScriptedMotion{}}, RobotSpec{13, {}, {}, {}}};
+  EXPECT_EQ(ControlledRobotIndices(s, {13, 10}, "").indices, (std::vector<int>{3, 0}));
+  const RobotIndices twice = ControlledRobotIndices(s, {10, 11, 10}, "");
+  EXPECT_TRUE(twice.indices.empty());
+  EXPECT_EQ(twice.error, "robot id 10 is listed twice");
+  const RobotIndices unknown = ControlledRobotIndices(s, {10, 14}, "");
+  EXPECT_TRUE(unknown.indices.empty());
+  EXPECT_NE(unknown.error.find("robot id 14 is not a robot of scenario 'four'"), std::string::npos)
+      << unknown.error;
+  const RobotIndices scripted = ControlledRobotIndices(s, {11, 12}, "it runs no agent");
+  EXPECT_TRUE(scripted.indices.empty());
+  EXPECT_NE(
+      scripted.error.find("robot id 12 of scenario 'four' is a scripted robot: it runs no agent"),
+      std::string::npos)
+      << scripted.error;
 }
 
 /// A scenario of two robots, 100 Hz, `ticks` ticks.

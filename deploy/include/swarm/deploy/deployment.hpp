@@ -29,11 +29,16 @@
 ///       - {process: agent, id: 1}
 ///       - {process: driver, id: 1, config: create2.yaml}
 ///       # any process also takes `args: [--log-level, debug]`, appended to its command line
+///   - name: simhost                # many simulated robots on one computer: one agent process
+///     ...                          # for robots 5 to 20 (swarm-agent --id 5-20)
+///     run:
+///       - {process: agent, id: 5-20}
 /// ```
 /// Rules (each violation is a ConfigError naming file, line, field and value): exactly one
 /// world (simworld or mocap); at most one recorder; coordinators need distinct `strength`
 /// (default 100, a standby runs lower); one agent per robot the scenario does not script and
-/// none for others; at most one driver per robot, only for robots with an agent; host names and
+/// none for others (an agent's `id` is one id or a list such as 1-16 or 1,3,5-8: it controls
+/// each); at most one driver per robot, only for robots with an agent; host names and
 /// addresses unique; config files exist (paths relative to the deployment file).
 /// Paths and arguments that end up in launch.sh and the units (bin_dir, install_dir, out, args)
 /// may hold any character those can quote (spaces, quotes, $, `, ;, %, \): emit.cpp quotes
@@ -63,7 +68,7 @@ inline constexpr std::size_t kMaxWordBytes = 3840;
 struct ProcessSpec {
   enum class Kind { kCoordinator, kSimworld, kMocap, kRecorder, kAgent, kDriver };
   Kind kind = Kind::kAgent;
-  int id = -1;                    ///< Robot id (agent, driver), else -1.
+  std::vector<int> ids;           ///< Robot ids: an agent's (one or more), a driver's (one).
   std::filesystem::path config;   ///< Absolute source path (mocap, driver), else empty.
   std::string out;                ///< Recorder output directory as given (host-relative).
   int strength = 100;             ///< Coordinator ownership strength.
@@ -74,7 +79,8 @@ struct ProcessSpec {
 const char* ProgramName(ProcessSpec::Kind kind);
 const char* KindName(ProcessSpec::Kind kind);
 
-/// The process's name on its host: "agent-1", "coordinator", "coordinator-50" (a standby). It
+/// The process's name on its host: "agent-1", "agent-5-20", "coordinator", "coordinator-50" (a
+/// standby). It
 /// names its log, its unit and, secured, its identity (keys.hpp).
 std::string ProcessName(const ProcessSpec& p);
 

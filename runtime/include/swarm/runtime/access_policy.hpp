@@ -23,11 +23,12 @@ namespace swarm::runtime {
 /// What a process is allowed to do.
 enum class Role { kWorld, kCoordinator, kAgent, kDriver, kRecorder, kLauncher, kEstop, kViewer };
 
-/// One identity: a process (and the robot it acts for, for agents and drivers).
+/// One identity: a process (and the robots it acts for, for agents and drivers).
 struct ProcessIdentity {
-  std::string name;  ///< e.g. "agent-3": the certificate's CN and its keystore directory.
+  std::string name;  ///< e.g. "agent-3", "agent-1-16": the certificate's CN and its keystore
+                     ///< directory.
   Role role = Role::kViewer;
-  int robot_id = -1;   ///< Agents and drivers only.
+  std::vector<int> robot_ids{};  ///< Agents: the robots it commands; a driver: its robot.
   std::string host{};  ///< The host it runs on in a deployment (OU= of its subject), else "".
 };
 
@@ -41,9 +42,17 @@ std::string Subject(const ProcessIdentity& identity, const std::string& organiza
 /// Exactly what `identity`'s role may publish and subscribe to.
 security::Grants GrantsFor(const ProcessIdentity& identity);
 
+/// The controlled robots' ids in scenario order, `robots_per_agent` (>= 1) to an agent process
+/// (the last one may have fewer): how `swarm run --robots-per-agent` groups them.
+std::vector<std::vector<int>> AgentGroups(const Scenario& scenario, int robots_per_agent);
+
+/// The name of the agent process (and identity) for robots `ids`: "agent-3", "agent-1-16".
+std::string AgentName(const std::vector<int>& ids);
+
 /// Every identity a run of `scenario` can use: simworld, mocap, coordinator, recorder,
-/// launcher, estop, view, agent-K for each controlled robot, driver-K for each robot.
-std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario);
+/// launcher, estop, view, an agent for each of AgentGroups(scenario, robots_per_agent) (agent-K
+/// for each controlled robot by default), driver-K for each robot.
+std::vector<ProcessIdentity> ScenarioIdentities(const Scenario& scenario, int robots_per_agent = 1);
 
 /// Writes the governance document (`data` protection) and issues each of `ids` (subjects in
 /// `organization`, grants of its role) into `store` (initialised by security::InitKeystore),
@@ -56,6 +65,7 @@ security::Validity IssueKeys(const security::Keystore& store,
 /// IssueKeys of every identity of ScenarioIdentities, in the scenario's name. Returns them.
 std::vector<ProcessIdentity> IssueScenarioKeys(const security::Keystore& store,
                                                const Scenario& scenario,
-                                               security::DataProtection data, int days);
+                                               security::DataProtection data, int days,
+                                               int robots_per_agent = 1);
 
 }  // namespace swarm::runtime

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace swarm::runtime {
+namespace swarm::config {
 
 /// Robot ids (>= 0) as a flag gives them: one id ("3"), an ascending range ("1-16") or a list
 /// of either ("1,3,5-8"). Either the ids in the order given (an id given twice is there twice:
@@ -20,4 +20,4 @@ RobotIds ParseRobotIds(const std::string& text);
 /// {1, 2, 3, 5} -> "1-3,5".
 std::string DescribeRobotIds(const std::vector<int>& ids);
 
-}  // namespace swarm::runtime
+}  // namespace swarm::config

@@ -1,6 +1,5 @@
-// Robot ids as flags give them (swarm/runtime/robot_ids.hpp), and the indices of the robots an
-// agent process controls (swarm/runtime/scenario_source.hpp). No DDS.
-#include "swarm/runtime/robot_ids.hpp"
+// Robot ids as flags and deployment files give them (swarm/config/robot_ids.hpp).
+#include "swarm/config/robot_ids.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +8,7 @@
 #include <set>
 #include <vector>
 
-#include "swarm/runtime/scenario_source.hpp"
-
-namespace swarm::runtime {
+namespace swarm::config {
 namespace {
 
 using Ids = std::vector<int>;
@@ -63,26 +60,5 @@ TEST(RobotIds, DescribesRunsAsRangesAndReadsBack) {
   }
 }
 
-TEST(ControlledRobotIndices, IndicesInOrderOrTheFirstReason) {
-  Scenario s;
-  s.name = "four";
-  s.robots = {RobotSpec{10, {}, {}, {}}, RobotSpec{11, {}, {}, {}},
-              RobotSpec{12, {}, {}, ScriptedMotion{}}, RobotSpec{13, {}, {}, {}}};
-  EXPECT_EQ(ControlledRobotIndices(s, {13, 10}, "").indices, (Ids{3, 0}));
-  const RobotIndices twice = ControlledRobotIndices(s, {10, 11, 10}, "");
-  EXPECT_TRUE(twice.indices.empty());
-  EXPECT_EQ(twice.error, "robot id 10 is listed twice");
-  const RobotIndices unknown = ControlledRobotIndices(s, {10, 14}, "");
-  EXPECT_TRUE(unknown.indices.empty());
-  EXPECT_NE(unknown.error.find("robot id 14 is not a robot of scenario 'four'"), std::string::npos)
-      << unknown.error;
-  const RobotIndices scripted = ControlledRobotIndices(s, {11, 12}, "it runs no agent");
-  EXPECT_TRUE(scripted.indices.empty());
-  EXPECT_NE(
-      scripted.error.find("robot id 12 of scenario 'four' is a scripted robot: it runs no agent"),
-      std::string::npos)
-      << scripted.error;
-}
-
 }  // namespace
-}  // namespace swarm::runtime
+}  // namespace swarm::config

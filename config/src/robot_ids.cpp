@@ -1,10 +1,10 @@
-#include "swarm/runtime/robot_ids.hpp"
+#include "swarm/config/robot_ids.hpp"
 
 #include <charconv>
 #include <optional>
 #include <string_view>
 
-namespace swarm::runtime {
+namespace swarm::config {
 
 namespace {
 
@@ -72,4 +72,4 @@ std::string DescribeRobotIds(const std::vector<int>& ids) {
   return out;
 }
 
-}  // namespace swarm::runtime
+}  // namespace swarm::config
