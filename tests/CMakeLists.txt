@@ -5,12 +5,15 @@ include(GoogleTest)
 # different tags never meet), made of its executable's name and this build directory, and in
 # GoogleTest executables the TEST's name too (support/dds_isolation.cpp). So tests that share a
 # domain id, and two builds testing side by side on one host, never see each other's
-# participants. Loopback only.
+# participants. Loopback only. Test domain ids go up to 232: with Cyclone's default DomainGain
+# (250) the discovery ports of domains from 102 on (7400 + 250 d) fall inside Linux's ephemeral
+# range (32768-60999), where any socket of the host may already hold one ("failed to bind to
+# ANY:41150: address in use", seen once); a gain of 100 keeps every domain's ports under 30 700.
 string(SHA1 _swarm_build_hash "${CMAKE_BINARY_DIR}")
 string(SUBSTRING "${_swarm_build_hash}" 0 8 _swarm_build_hash)
 function(swarm_test_dds_env out name)
   set(${out}
-      "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General><Discovery><Tag>${name}-${_swarm_build_hash}</Tag></Discovery></Domain></CycloneDDS>"
+      "CYCLONEDDS_URI=<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General><Discovery><Tag>${name}-${_swarm_build_hash}</Tag><Ports><DomainGain>100</DomainGain></Ports></Discovery></Domain></CycloneDDS>"
       PARENT_SCOPE)
 endfunction()
 
