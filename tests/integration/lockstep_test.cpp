@@ -97,11 +97,38 @@ INSTANTIATE_TEST_SUITE_P(
                       LockstepCase{"experiment2_reform", 226}, LockstepCase{"experiment2", 220, 2},
                       LockstepCase{"crossing", 227, 4}, LockstepCase{"experiment2_reform", 229, 4}),
     [](const auto& info) {
-      return info.param.scenario +
-             (info.param.robots_per_agent == 1
-                  ? ""
-                  : "_" + std::to_string(info.param.robots_per_agent) + "_per_agent");
+      std::string name = info.param.scenario;
+      if (info.param.robots_per_agent > 1) {
+        name.append("_").append(std::to_string(info.param.robots_per_agent)).append("_per_agent");
+      }
+      return name;
     });
+
+// 64 robots (the coordinator's and recorder's sparse path) generated as a user would (`swarm
+// scenario grid`), in 4 agent processes of 16: log.csv byte for byte swarm sim's.
+TEST(LockstepGenerated, SixtyFourRobotsInFourAgentProcessesAsSwarmSim) {
+  const fs::path out =
+      fs::temp_directory_path() / ("swarm_lockstep_grid64_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string swarm = testing::Program("swarm");
+  const std::string scenario = (out / "grid64.yaml").string();
+  ASSERT_EQ(testing::RunCommand(swarm + " scenario grid 64 --duration 3 -o " + scenario).exit_code,
+            0);
+  const auto run =
+      testing::RunCommand(swarm + " run " + scenario + " --out " + (out / "run").string() +
+                          " --lockstep --domain 99 --robots-per-agent 16");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("started agent-49-64"), std::string::npos) << run.output;
+  const auto sim =
+      testing::RunCommand(swarm + " sim " + scenario + " --out " + (out / "sim").string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.output;
+  const std::string reference = testing::ReadText(out / "sim" / "log.csv");
+  EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 302);  // header + 301 ticks
+  EXPECT_TRUE(reference == testing::ReadText(out / "run" / "log.csv"))
+      << "the lockstep log.csv differs from swarm sim's";
+  fs::remove_all(out);
+}
 
 }  // namespace
 }  // namespace swarm
