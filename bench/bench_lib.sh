@@ -124,8 +124,9 @@ per_agent_arg() {
 }
 # spawn_agents DIR DOMAIN N [FLAG...]: the agents of robots 1..N of DIR/scenario.yaml, PER_AGENT
 # robots a process (`swarm-agent --id A-B`, as `swarm run --robots-per-agent`), each logging to
-# DIR/agent-A.log (A its first robot) and with the flags of `sec agent-A` when the script
-# defines sec. Sets FIRST_AGENT (the first one's pid), AGENT_PROCS (their count) and
+# DIR/agent-A.log (A its first robot) and with the flags of `sec agent-IDS` (agent-3,
+# agent-1-16: the identity `swarm keys issue --robots-per-agent` names) when the script defines
+# sec. Sets FIRST_AGENT (the first one's pid), AGENT_PROCS (their count) and
 # AGENT_NAMES (agentA=PID each).
 spawn_agents() {
   local dir=$1 dom=$2 n=$3 first last ids
@@ -139,7 +140,7 @@ spawn_agents() {
     ids=$first
     ((last > first)) && ids=$first-$last
     SEC=()
-    declare -F sec >/dev/null && sec "agent-$first"
+    declare -F sec >/dev/null && sec "agent-$ids"
     spawn "$dir/agent-$first.log" "$BIN/swarm-agent" --domain "$dom" --scenario "$dir/scenario.yaml" --id "$ids" "$@" "${SEC[@]}"
     [[ -z $FIRST_AGENT ]] && FIRST_AGENT=$LAST_PID
     AGENT_PROCS=$((AGENT_PROCS + 1))

@@ -28,8 +28,7 @@
 # file for every process of the run and for ddsperf alike; recorded in results.txt), LOOPBACK_XML
 # (the loopback file; default deploy/cyclonedds-loopback.xml of this checkout: give another
 # checkout's to measure its binaries with the configuration they shipped with), PER_AGENT (robots
-# per agent process, default 1: `swarm-agent --id A-B`, as `swarm run --robots-per-agent`; not
-# with SECURE).
+# per agent process, default 1: `swarm-agent --id A-B`, as `swarm run --robots-per-agent`).
 # Before each case it waits (up to QUIET_WAIT s, default 120) until other processes use < 15 %
 # CPU, and records that figure. Needs jq; ddsperf (cyclonedds-tools) is optional (without it the
 # ratio columns are "-"). All DDS traffic is pinned to loopback.
@@ -48,8 +47,6 @@ SECURE=${SECURE:-}
 [[ -z $SECURE || $SECURE == sign || $SECURE == encrypt ]] ||
   { echo "runtime_bench: SECURE must be sign or encrypt, not '$SECURE'" >&2; exit 2; }
 per_agent_arg runtime_bench
-[[ -z $SECURE || $PER_AGENT == 1 ]] ||
-  { echo "runtime_bench: SECURE needs PER_AGENT=1 (a keystore has one identity per robot's agent)" >&2; exit 2; }
 OUT=${OUT:-$(mktemp -d /tmp/swarm-runtime-bench.XXXXXX)}
 mkdir -p "$OUT"
 
@@ -116,7 +113,8 @@ SEC=()
 make_keys() {  # make_keys DIR: with SECURE, a keystore DIR/keys for DIR/scenario.yaml
   [[ -n $SECURE ]] || return 0
   "$BIN/swarm" keys init "$1/keys" >"$1/keys.log" 2>&1
-  "$BIN/swarm" keys issue "$1/keys" --scenario "$1/scenario.yaml" --data "$SECURE" >>"$1/keys.log" 2>&1
+  "$BIN/swarm" keys issue "$1/keys" --scenario "$1/scenario.yaml" --data "$SECURE" \
+    --robots-per-agent "$PER_AGENT" >>"$1/keys.log" 2>&1
   KEYS=$1/keys
 }
 sec() {  # sec NAME: SEC = the flags that make process NAME join secured (none when plain)

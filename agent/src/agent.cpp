@@ -25,6 +25,9 @@ namespace {
 /// times a second (bench/participants_bench.sh), which many agents on one host pay together.
 constexpr auto kIdleTimeout = std::chrono::milliseconds(100);
 
+/// How long an exit waits for its last commands to be acknowledged, for all robots together.
+constexpr auto kAckWait = std::chrono::milliseconds(500);
+
 std::string MissingIds(const Scenario& scenario, const runtime::FrameReading& r) {
   std::string out;
   for (std::size_t k = 0; k < r.present.size(); ++k) {
@@ -105,8 +108,14 @@ void Agent::PublishZeros(std::uint64_t tick) {
 }
 
 void Agent::WaitForAcks() {
-  for (const Robot& robot : robots_)
-    dds_wait_for_acks(robot.command_writer.handle(), DDS_MSECS(500));
+  // One bound for all the writers: a reader that is gone must not hold an exit K times 500 ms.
+  const auto deadline = std::chrono::steady_clock::now() + kAckWait;
+  for (const Robot& robot : robots_) {
+    const auto left = std::max(std::chrono::steady_clock::duration::zero(),
+                               deadline - std::chrono::steady_clock::now());
+    dds_wait_for_acks(robot.command_writer.handle(),
+                      std::chrono::duration_cast<std::chrono::nanoseconds>(left).count());
+  }
 }
 
 void Agent::TakePoses(std::int64_t now_ns) {

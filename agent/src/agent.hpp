@@ -110,7 +110,7 @@ class Agent {
   void Publish(Robot& robot, std::uint64_t tick, const Command& command);
   /// A zero command for every robot (stale data, a stop signal).
   void PublishZeros(std::uint64_t tick);
-  /// Waits (bounded) until each robot's zero reached its matched readers.
+  /// Waits until each robot's last command reached its matched readers, 500 ms at most in all.
   void WaitForAcks();
   /// Tick a zero command (stale data, stop) is published for.
   std::uint64_t LastKnownTick() const;

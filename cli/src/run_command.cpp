@@ -109,17 +109,16 @@ std::vector<Launch> Plan(const Scenario& s, const RunOptions& o, const fs::path&
   }
   plan.push_back({"recorder", consumer({bin + "swarm-recorder", "--out", out.string()})});
   plan.push_back({"coordinator", consumer({bin + "swarm-coordinator"})});
-  for (const std::vector<int>& ids : runtime::AgentGroups(s, o.robots_per_agent)) {
+  const std::vector<std::vector<int>> agents = runtime::AgentGroups(s, o.robots_per_agent);
+  for (const std::vector<int>& ids : agents) {
     plan.push_back({runtime::AgentName(ids),
                     consumer({bin + "swarm-agent", "--id", config::DescribeRobotIds(ids)})});
   }
   if (o.world == "sim") {
     std::vector<std::string> argv = {bin + "swarm-simworld", "--scenario", o.scenario};
-    // Its default counts a pose reader per agent: one per robot.
-    if (o.robots_per_agent > 1) {
-      const std::size_t readers = plan.size() - (o.view ? 1 : 0);  // recorder, coordinator, agents
-      argv.insert(argv.end(), {"--peers", std::to_string(readers)});
-    }
+    // Its default counts a pose reader per robot's agent; here: recorder, coordinator, agents.
+    if (o.robots_per_agent > 1)
+      argv.insert(argv.end(), {"--peers", std::to_string(2 + agents.size())});
     plan.push_back({"simworld", with(std::move(argv))});
   } else {
     std::vector<std::string> argv = {bin + "swarm-mocap"};
